@@ -73,17 +73,22 @@ endforeach()
 # ---- tests ------------------------------------------------------------------
 enable_testing()
 include(GoogleTest)
+file(GLOB UNIDIFF_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/support/*.cpp)
+add_library(unidiff_test_support STATIC ${UNIDIFF_TEST_SUPPORT})
+target_include_directories(unidiff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
+target_link_libraries(unidiff_test_support PUBLIC unidiff GTest::gtest)
+target_compile_options(unidiff_test_support PRIVATE ${UNIDIFF_WARNINGS})
+target_compile_definitions(unidiff_test_support PUBLIC
+  UNIDIFF_GRASP_EXE="$<TARGET_FILE:unidiff_grasp>"
+  UNIDIFF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
+  UNIDIFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
 file(GLOB UNIDIFF_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/test_*.cpp)
 foreach(test_src ${UNIDIFF_TESTS})
   get_filename_component(test_name ${test_src} NAME_WE)
-  add_executable(${test_name} ${test_src} ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/support.cpp)
-  target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
-  target_link_libraries(${test_name} PRIVATE unidiff GTest::gtest GTest::gtest_main)
+  add_executable(${test_name} ${test_src})
+  target_link_libraries(${test_name} PRIVATE unidiff_test_support GTest::gtest_main)
   target_compile_options(${test_name} PRIVATE ${UNIDIFF_WARNINGS})
-  target_compile_definitions(${test_name} PRIVATE
-    UNIDIFF_GRASP_EXE="$<TARGET_FILE:unidiff_grasp>"
-    UNIDIFF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
-    UNIDIFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_dependencies(${test_name} unidiff_grasp)
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
 endforeach()

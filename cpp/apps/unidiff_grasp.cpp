@@ -1,1 +1,3 @@
-int main() { return 0; }
+#include "unidiff/app/grasp_cli.hpp"
+
+int main(int argc, char** argv) { return unidiff::runGraspCli(argc, argv); }

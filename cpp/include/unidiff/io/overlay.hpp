@@ -1,0 +1,22 @@
+#pragma once
+// Pictures of what the planner saw and chose, drawn into the scene image.
+#include <filesystem>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "unidiff/io/camera.hpp"
+#include "unidiff/io/scene_cloud.hpp"
+
+namespace unidiff {
+
+/// The scene as an image: the cloud's colours, or its depth shaded in grey.
+cv::Mat3b sceneImage(const SceneScan& scan, const Camera& camera);
+
+/// Projects base-frame points into `image` as dots of `colour` (BGR).
+void drawPoints(cv::Mat3b& image, const Cloud& points_base, const Camera& camera, const cv::Scalar& colour, int radius = 1);
+
+/// Writes a PNG whole or not at all (temporary file + rename); InputError naming the file.
+void writeImageAtomic(const std::filesystem::path& file, const cv::Mat& image);
+
+}  // namespace unidiff

@@ -1,0 +1,208 @@
+#include "unidiff/app/grasp_cli.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "unidiff/common/error.hpp"
+#include "unidiff/common/paths.hpp"
+#include "unidiff/config.hpp"
+#include "unidiff/grounding/grounding.hpp"
+#include "unidiff/io/mask.hpp"
+#include "unidiff/io/overlay.hpp"
+#include "unidiff/io/result.hpp"
+#include "unidiff/io/task.hpp"
+
+namespace unidiff {
+
+namespace {
+
+struct GraspOptions {
+  std::string scene;
+  std::vector<std::string> masks;
+  std::string object_mask;
+  std::string task;
+  std::string out = "result.json";
+  std::string mode;
+  int samples = 256;
+  std::uint64_t seed = 0;
+  std::string render;
+  std::string weights;
+  bool quiet = false;
+};
+
+/// Everything one plan needs, after the task file and the flags are merged.
+struct PlanInputs {
+  std::string id = "cli";
+  std::filesystem::path scene;
+  std::vector<std::filesystem::path> part_masks;
+  std::optional<std::filesystem::path> object_mask;
+  ArmMode mode = ArmMode::Single;
+  Camera camera;
+  bool camera_from_rig = true;
+};
+
+PlanInputs mergeInputs(const GraspOptions& o) {
+  PlanInputs p;
+  if (!o.task.empty()) {
+    const Task t = loadTask(o.task);
+    p.id = t.id;
+    p.scene = t.scene;
+    p.part_masks = t.part_masks;
+    p.object_mask = t.object_mask;
+    p.mode = t.mode;
+    if (t.camera) {
+      p.camera = *t.camera;
+      p.camera_from_rig = false;
+    }
+  }
+  // Flags override the task.
+  if (!o.scene.empty()) p.scene = o.scene;
+  if (!o.masks.empty()) p.part_masks.assign(o.masks.begin(), o.masks.end());
+  if (!o.object_mask.empty()) p.object_mask = std::filesystem::path(o.object_mask);
+  if (!o.mode.empty()) p.mode = parseArmMode(o.mode, "--mode");
+  if (p.scene.empty()) throw InputError("--scene", "no scene cloud given (use --scene or --task)");
+  if (p.part_masks.empty()) throw InputError("--mask", "no part mask given (use --mask or --task)");
+  if (p.part_masks.size() > 2) throw InputError("--mask", "at most two part masks (the two regions of a dual-arm task)");
+  if (p.mode == ArmMode::Single && p.part_masks.size() == 2) {
+    throw InputError("--mask", "two part masks need --mode dual");
+  }
+  if (p.camera_from_rig) p.camera = loadRigCamera();
+  return p;
+}
+
+Json countsToJson(const std::map<std::string, long long>& counts) {
+  Json j = Json::object();
+  for (const auto& [k, v] : counts) j[k] = v;
+  return j;
+}
+
+void renderGrounding(const std::filesystem::path& file, const SceneScan& scan, const Camera& camera, const GroundedScene& g) {
+  cv::Mat3b img = sceneImage(scan, camera);
+  drawPoints(img, g.object, camera, cv::Scalar(60, 200, 60), 1);
+  const cv::Scalar part_colours[] = {cv::Scalar(40, 40, 230), cv::Scalar(230, 120, 30)};
+  if (g.regions) {
+    drawPoints(img, g.regions->left, camera, part_colours[0], 2);
+    drawPoints(img, g.regions->right, camera, part_colours[1], 2);
+  } else {
+    for (std::size_t i = 0; i < g.parts.size(); ++i) drawPoints(img, g.parts[i], camera, part_colours[i % 2], 2);
+  }
+  const std::string legend = g.regions ? "green: object P   red: left region   blue: right region"
+                                       : "green: object P   red: target part Pt";
+  cv::putText(img, legend, cv::Point(20, 40), cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+  cv::putText(img, "no grasp model loaded: grounding only", cv::Point(20, 80), cv::FONT_HERSHEY_SIMPLEX, 0.9,
+              cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+  writeImageAtomic(file, img);
+}
+
+int plan(const GraspOptions& o, const PlannerConfig& cfg) {
+  StageTimer timer;
+  const PlanInputs in = mergeInputs(o);
+  if (!o.weights.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(o.weights, ec)) throw InputError(o.weights, "file not found");
+  }
+  if (o.samples <= 0) throw InputError("--samples", "must be positive");
+  const std::filesystem::path out(o.out);
+  {
+    std::error_code ec;
+    const auto dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+    if (!std::filesystem::is_directory(dir, ec)) throw InputError(o.out, "output folder does not exist");
+  }
+
+  const SceneScan scan = readSceneCloud(in.scene);
+  GroundingInputs gi;
+  gi.scene_camera = &scan.cloud;
+  gi.scene_name = in.scene.string();
+  gi.camera = in.camera;
+  gi.mode = in.mode;
+  for (const auto& m : in.part_masks) gi.part_masks.push_back({readMask(m), m.string()});
+  if (in.object_mask) gi.object_mask = NamedMask{readMask(*in.object_mask), in.object_mask->string()};
+  timer.mark("read_inputs");
+
+  const GroundedScene g = ground(gi, cfg.grounding);
+  timer.add(g.timing, "grounding.");
+
+  Result r;
+  r.id = in.id;
+  r.mode = in.mode;
+  r.status = ResultStatus::NoModel;
+  r.reason = "no grasp energy model is loaded: this build has no energy runtime yet, so only grounding ran";
+  r.grounding = {{"counts", countsToJson(g.counts)},
+                 {"object_from_mask", g.object_from_mask},
+                 {"camera", in.camera_from_rig ? "rig" : "task"}};
+  if (g.regions) {
+    r.grounding["regions"] = {{"split", toString(g.regions->split)},
+                              {"left_points", g.regions->left.size()},
+                              {"right_points", g.regions->right.size()}};
+  }
+  r.candidates = {{"object_points", static_cast<long long>(g.object.size())}, {"part_points", g.counts.at("part_points")}};
+  for (const auto& s : timer.stages()) r.timing_ms.push_back(s);
+
+  if (!o.render.empty()) renderGrounding(o.render, scan, in.camera, g);
+  writeResult(out, r);
+
+  if (!o.quiet) {
+    std::printf("grounding: P %zu points (%s), Pt %lld points in %zu region(s), scene %zu points\n", g.object.size(),
+                g.object_from_mask ? "object mask" : "recovered by table removal + clustering",
+                g.counts.at("part_points"), g.parts.size(), g.scene.size());
+    for (const auto& [stage, ms] : timer.stages()) std::printf("  %-28s %8.1f ms\n", stage.c_str(), ms);
+    std::printf("status: %s (%s)\nwrote %s%s%s\n", toString(r.status), r.reason.c_str(), out.string().c_str(),
+                o.render.empty() ? "" : " and ", o.render.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int runGraspCli(int argc, char** argv) {
+  CLI::App app{
+      "UniDiffGrasp: a task-oriented grasp on the named part of an object, from one RGB-D view.\n"
+      "Reads the scene cloud and the part mask(s) (or a task.json), grounds them into the object cloud P\n"
+      "and part cloud(s) Pt in the robot base frame, and writes result.json.",
+      "unidiff_grasp"};
+  app.failure_message(CLI::FailureMessage::simple);
+  GraspOptions o;
+  PlannerConfig cfg;
+  app.add_option("--scene", o.scene, "scene.ply: points in the camera frame (m), organized or unorganized");
+  app.add_option("--mask", o.masks, "part mask PNG (non-zero = inside); twice for the two regions of a dual-arm task")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
+  app.add_option("--object-mask", o.object_mask, "object mask PNG; without it the object is recovered around the part");
+  app.add_option("--task", o.task, "task.json written by the Python layer; flags override its fields");
+  app.add_option("--out", o.out, "result.json to write (whole or not at all)")->capture_default_str();
+  app.add_option("--mode", o.mode, "single | dual (default: the task's, else single)")
+      ->check(CLI::IsMember({"single", "dual"}));
+  app.add_option("--samples", o.samples, "diffusion samples per arm (used once an energy model is loaded)")
+      ->capture_default_str();
+  app.add_option("--seed", o.seed, "random seed")->capture_default_str();
+  app.add_option("--render", o.render, "PNG of the scene with what was grounded and chosen drawn in");
+  app.add_option("--weights", o.weights, "exported energy weights file");
+  app.add_flag("--quiet", o.quiet, "print nothing on success");
+  addConfigOptions(app, cfg);
+
+  try {
+    // CLI11 collects repeated --mask values with take_all; accept both "--mask a --mask b" forms.
+    app.get_option("--mask")->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return plan(o, cfg);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "unidiff_grasp: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "unidiff_grasp: internal error: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace unidiff

@@ -1,0 +1,41 @@
+#include "unidiff/io/result.hpp"
+
+namespace unidiff {
+
+const char* toString(ResultStatus s) {
+  switch (s) {
+    case ResultStatus::Ok: return "ok";
+    case ResultStatus::NoGrasp: return "no_grasp";
+    case ResultStatus::NoModel: return "no_model";
+  }
+  return "?";
+}
+
+Json toJson(const Result& r) {
+  Json grasps = Json::array();
+  for (const GraspResult& g : r.grasps) {
+    Json joints = Json::object();
+    for (const auto& [name, q] : g.joint_positions) joints[name] = q;
+    grasps.push_back({{"arm", g.arm},
+                      {"T_base_grasp", matrix4ToJson(g.T_base_grasp.matrix())},
+                      {"T_camera_grasp", matrix4ToJson(g.T_camera_grasp.matrix())},
+                      {"width", g.width},
+                      {"open_width", g.open_width},
+                      {"energy", g.energy},
+                      {"joint_positions", joints},
+                      {"part", g.part}});
+  }
+  Json candidates = Json::object();
+  for (const auto& [stage, n] : r.candidates) candidates[stage] = n;
+  Json timing = Json::object();
+  for (const auto& [stage, ms] : r.timing_ms) timing[stage] = ms;
+  Json doc = {{"type", Result::kType}, {"version", Result::kVersion}, {"id", r.id}, {"mode", toString(r.mode)},
+              {"status", toString(r.status)}, {"grasps", grasps}, {"candidates", candidates}, {"timing_ms", timing},
+              {"grounding", r.grounding}};
+  if (r.status != ResultStatus::Ok) doc["reason"] = r.reason;
+  return doc;
+}
+
+void writeResult(const std::filesystem::path& file, const Result& r) { writeJsonFileAtomic(file, toJson(r)); }
+
+}  // namespace unidiff
