@@ -166,14 +166,12 @@ int runGraspCli(int argc, char** argv) {
       "Reads the scene cloud and the part mask(s) (or a task.json), grounds them into the object cloud P\n"
       "and part cloud(s) Pt in the robot base frame, and writes result.json.",
       "unidiff_grasp"};
-  app.failure_message(CLI::FailureMessage::simple);
   GraspOptions o;
   PlannerConfig cfg;
   app.add_option("--scene", o.scene, "scene.ply: points in the camera frame (m), organized or unorganized");
   app.add_option("--mask", o.masks, "part mask PNG (non-zero = inside); twice for the two regions of a dual-arm task")
       ->expected(1)
-      ->allow_extra_args(false)
-      ->take_all();
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--object-mask", o.object_mask, "object mask PNG; without it the object is recovered around the part");
   app.add_option("--task", o.task, "task.json written by the Python layer; flags override its fields");
   app.add_option("--out", o.out, "result.json to write (whole or not at all)")->capture_default_str();
@@ -188,11 +186,12 @@ int runGraspCli(int argc, char** argv) {
   addConfigOptions(app, cfg);
 
   try {
-    // CLI11 collects repeated --mask values with take_all; accept both "--mask a --mask b" forms.
-    app.get_option("--mask")->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "unidiff_grasp: error: %s (see --help)\n", e.what());
+    return e.get_exit_code() != 0 ? e.get_exit_code() : 2;
   }
   try {
     return plan(o, cfg);

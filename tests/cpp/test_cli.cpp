@@ -1,0 +1,226 @@
+// The unidiff_grasp command-line contract: flags, task.json, and bad input.
+// Every bad input gives a non-zero exit, one line on stderr naming the input
+// and what is wrong, and no output file.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "support/box_scene.hpp"
+#include "support/support.hpp"
+#include "unidiff/io/json_file.hpp"
+
+using namespace unidiff;
+using namespace unidiff::test;
+
+namespace {
+
+const BoxScene& halfScene() {
+  static const BoxScene s = makeBoxScene(true, 0.5);
+  return s;
+}
+
+Json taskJson(const BoxScene& s) {
+  return Json{{"type", "unidiffgrasp.task"},
+              {"version", 1},
+              {"id", "t1"},
+              {"instruction", "hand me the mug"},
+              {"object", "mug"},
+              {"parts", {"handle"}},
+              {"mode", "single"},
+              {"scene", "scene.ply"},
+              {"object_mask", "object_mask.png"},
+              {"part_masks", {"part_mask.png"}},
+              {"camera", cameraToJson(s.camera)}};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    writeBoxScene(halfScene(), dir.path());
+    writeJsonFileAtomic(dir / "task.json", taskJson(halfScene()));
+  }
+  RunResult grasp(std::vector<std::string> args) {
+    args.push_back("--out");
+    args.push_back((dir / "result.json").string());
+    return runProgram(UNIDIFF_GRASP_EXE, args);
+  }
+  /// The failure contract: non-zero, one stderr line that names `input` and says `what`.
+  void expectInputError(const RunResult& r, const std::string& input, const std::string& what) {
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_LT(r.exit_code, 128) << "crashed with signal " << r.exit_code - 128;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(input), std::string::npos) << "stderr does not name " << input << ": " << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << "stderr does not say '" << what << "': " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "result.json"));
+    for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "left behind " << e.path();
+    }
+  }
+  void writeTask(const Json& j) { writeJsonFileAtomic(dir / "task.json", j); }
+  void writeText(const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+  }
+  TempDir dir;
+};
+
+}  // namespace
+
+TEST_F(Cli, TaskRunsGroundingAndWritesAnHonestNoModelResult) {
+  const RunResult r = grasp({"--task", (dir / "task.json").string(), "--render", (dir / "render.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json res = readJsonFile(dir / "result.json");
+  EXPECT_EQ(res["type"], "unidiffgrasp.result");
+  EXPECT_EQ(res["version"], 1);
+  EXPECT_EQ(res["id"], "t1");
+  EXPECT_EQ(res["status"], "no_model");
+  EXPECT_TRUE(res["grasps"].empty());
+  EXPECT_GT(res["candidates"]["object_points"].get<int>(), 200);
+  EXPECT_GT(res["candidates"]["part_points"].get<int>(), 20);
+  EXPECT_TRUE(res["timing_ms"].contains("grounding.masks"));
+  EXPECT_EQ(res["grounding"]["camera"], "task");
+  const cv::Mat img = cv::imread((dir / "render.png").string());
+  EXPECT_EQ(img.cols, halfScene().camera.width);
+}
+
+TEST_F(Cli, TwoFlagCommandUsesTheRigCameraAndRecoversTheObject) {
+  const BoxScene full = makeBoxScene(false, 1.0);
+  writeBoxScene(full, dir.path());
+  const RunResult r = grasp({"--scene", (dir / "scene.ply").string(), "--mask", (dir / "part_mask.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json res = readJsonFile(dir / "result.json");
+  EXPECT_EQ(res["grounding"]["camera"], "rig");
+  EXPECT_FALSE(res["grounding"]["object_from_mask"].get<bool>());
+  EXPECT_GT(res["candidates"]["object_points"].get<int>(), 500);
+}
+
+TEST_F(Cli, DualModeWithTwoMasksReportsTwoRegions) {
+  cv::imwrite((dir / "left.png").string(), labelMask(halfScene(), {2}));
+  cv::imwrite((dir / "right.png").string(), labelMask(halfScene(), {4}));
+  const RunResult r = grasp({"--task", (dir / "task.json").string(), "--mode", "dual", "--mask",
+                             (dir / "left.png").string(), "--mask", (dir / "right.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json res = readJsonFile(dir / "result.json");
+  EXPECT_EQ(res["mode"], "dual");
+  EXPECT_EQ(res["grounding"]["regions"]["split"], "semantic");
+  EXPECT_GT(res["grounding"]["regions"]["left_points"].get<int>(), 20);
+}
+
+TEST_F(Cli, HelpListsTheFlagsAndTheTunablesWithDefaults) {
+  const RunResult r = runProgram(UNIDIFF_GRASP_EXE, {"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* flag : {"--scene", "--mask", "--object-mask", "--task", "--out", "--mode", "--samples", "--seed",
+                           "--render", "--weights", "--grounding.object-points"}) {
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  }
+  EXPECT_NE(r.out.find("2048"), std::string::npos);  // a default shown
+}
+
+TEST_F(Cli, MissingSceneFile) {
+  expectInputError(grasp({"--scene", (dir / "nope.ply").string(), "--mask", (dir / "part_mask.png").string()}),
+                   "nope.ply", "not found");
+}
+
+TEST_F(Cli, MissingMaskFile) {
+  expectInputError(grasp({"--task", (dir / "task.json").string(), "--mask", (dir / "nope.png").string()}), "nope.png",
+                   "not found");
+}
+
+TEST_F(Cli, CorruptPly) {
+  writeText("scene.ply", "ply\nformat binary_little_endian 1.0\nelement vertex banana\nend_header\n\x01\x02");
+  expectInputError(grasp({"--task", (dir / "task.json").string()}), "scene.ply", "corrupt");
+}
+
+TEST_F(Cli, NotAPly) {
+  writeText("scene.ply", "this is not a point cloud\n");
+  expectInputError(grasp({"--task", (dir / "task.json").string()}), "scene.ply", "not a PLY");
+}
+
+TEST_F(Cli, TruncatedPly) {
+  const auto path = dir / "scene.ply";
+  const auto size = std::filesystem::file_size(path);
+  std::filesystem::resize_file(path, size / 2);
+  expectInputError(grasp({"--task", (dir / "task.json").string()}), "scene.ply", "truncated");
+}
+
+TEST_F(Cli, ZeroVertexPly) {
+  writeText("scene.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n");
+  expectInputError(grasp({"--task", (dir / "task.json").string()}), "scene.ply", "zero vertices");
+}
+
+TEST_F(Cli, MaskOfAnotherSize) {
+  cv::imwrite((dir / "small.png").string(), cv::Mat1b(100, 100, static_cast<unsigned char>(255)));
+  expectInputError(grasp({"--task", (dir / "task.json").string(), "--mask", (dir / "small.png").string()}), "small.png",
+                   "100x100");
+}
+
+TEST_F(Cli, EmptyMask) {
+  cv::imwrite((dir / "empty.png").string(), cv::Mat1b(halfScene().labels.size(), static_cast<unsigned char>(0)));
+  expectInputError(grasp({"--task", (dir / "task.json").string(), "--mask", (dir / "empty.png").string()}), "empty.png",
+                   "empty");
+}
+
+TEST_F(Cli, MaskOverInvalidPointsOnly) {
+  cv::Mat1b sky(halfScene().labels.size(), static_cast<unsigned char>(0));
+  sky(cv::Rect(0, 0, 40, 8)).setTo(255);  // above the table: no return
+  cv::imwrite((dir / "sky.png").string(), sky);
+  expectInputError(grasp({"--task", (dir / "task.json").string(), "--mask", (dir / "sky.png").string()}), "sky.png",
+                   "invalid depth");
+}
+
+TEST_F(Cli, TaskThatIsNotJson) {
+  writeText("task.json", "{ \"type\": \"unidiffgrasp.task\", ");
+  expectInputError(grasp({"--task", (dir / "task.json").string()}), "task.json", "not valid JSON");
+}
+
+TEST_F(Cli, TaskOfTheWrongType) {
+  Json t = taskJson(halfScene());
+  t["type"] = "unidiffgrasp.result";
+  writeTask(t);
+  expectInputError(grasp({"--task", (dir / "task.json").string()}), "task.json", "type");
+}
+
+TEST_F(Cli, TaskOfTheWrongVersion) {
+  Json t = taskJson(halfScene());
+  t["version"] = 7;
+  writeTask(t);
+  expectInputError(grasp({"--task", (dir / "task.json").string()}), "task.json", "version");
+}
+
+TEST_F(Cli, TaskMissingARequiredField) {
+  for (const char* field : {"id", "mode", "scene", "part_masks", "parts"}) {
+    Json t = taskJson(halfScene());
+    t.erase(field);
+    writeTask(t);
+    expectInputError(grasp({"--task", (dir / "task.json").string()}), "task.json", field);
+  }
+}
+
+TEST_F(Cli, CameraPoseThatIsNotRigid) {
+  Json t = taskJson(halfScene());
+  t["camera"]["T_base_camera"][0][0] = 2.0;  // a scaled rotation
+  writeTask(t);
+  expectInputError(grasp({"--task", (dir / "task.json").string()}), "T_base_camera", "not a rigid transform");
+  t = taskJson(halfScene());
+  t["camera"]["T_base_camera"][3][3] = 0.5;
+  writeTask(t);
+  expectInputError(grasp({"--task", (dir / "task.json").string()}), "T_base_camera", "not a rigid transform");
+}
+
+TEST_F(Cli, NoSceneAtAll) {
+  expectInputError(grasp({"--mask", (dir / "part_mask.png").string()}), "--scene", "no scene");
+}
+
+TEST_F(Cli, OutputFolderThatDoesNotExist) {
+  const RunResult r = runProgram(UNIDIFF_GRASP_EXE, {"--task", (dir / "task.json").string(), "--out", (dir / "no/such/r.json").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("output folder"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, UnknownFlagIsOneLine) {
+  const RunResult r = grasp({"--scnee", "x.ply"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("--scnee"), std::string::npos) << r.err;
+}
