@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Runs the whole test suite: the C++ tests (CTest) and the Python tests (pytest).
+#   scripts/test.sh              Release build in build/
+#   scripts/test.sh --sanitize   the C++ tests once more under AddressSanitizer
+#                                and UndefinedBehaviorSanitizer (build-asan/)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+if [ "${1:-}" = "--sanitize" ]; then
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUNIDIFF_SANITIZE=ON -DUNIDIFF_WERROR=ON >/dev/null
+  cmake --build build-asan -j"$(nproc)"
+  # PCL/VTK and OpenMP runtimes keep some allocations until exit: leaks are not checked here.
+  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
+  exit 0
+fi
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DUNIDIFF_WERROR=ON >/dev/null
+cmake --build build -j"$(nproc)"
+ctest --test-dir build --output-on-failure -j"$(nproc)"
+
+set +e
+.venv/bin/python -m pytest -q python/tests
+rc=$?
+set -e
+# pytest exits 5 when it collected no test: that is a failure here too.
+exit $rc

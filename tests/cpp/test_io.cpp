@@ -1,0 +1,168 @@
+// Reading the scene, masks and task; writing results atomically.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <pcl/io/ply_io.h>
+
+#include "support/box_scene.hpp"
+#include "support/support.hpp"
+#include "unidiff/common/error.hpp"
+#include "unidiff/common/transform.hpp"
+#include "unidiff/io/mask.hpp"
+#include "unidiff/io/result.hpp"
+#include "unidiff/io/scene_cloud.hpp"
+#include "unidiff/io/task.hpp"
+
+using namespace unidiff;
+using namespace unidiff::test;
+
+namespace {
+Cloud smallOrganized() {
+  Cloud c(4, 3);
+  for (std::uint32_t v = 0; v < 3; ++v) {
+    for (std::uint32_t u = 0; u < 4; ++u) c(u, v) = pcl::PointXYZ(0.01f * static_cast<float>(u), 0.02f * static_cast<float>(v), 0.5f);
+  }
+  c(1, 1).z = std::numeric_limits<float>::quiet_NaN();
+  c(2, 1) = pcl::PointXYZ(0, 0, 0);  // zero = no return
+  c.is_dense = false;
+  return c;
+}
+}  // namespace
+
+TEST(SceneCloud, BinaryAndAsciiOrganizedPlyKeepWidthHeightAndMarkInvalidAsNaN) {
+  TempDir dir;
+  const Cloud c = smallOrganized();
+  pcl::io::savePLYFileBinary((dir / "b.ply").string(), c);
+  pcl::io::savePLYFileASCII((dir / "a.ply").string(), c);
+  for (const char* name : {"b.ply", "a.ply"}) {
+    const SceneScan s = readSceneCloud(dir / name);
+    EXPECT_EQ(s.cloud.width, 4u) << name;
+    EXPECT_EQ(s.cloud.height, 3u) << name;
+    EXPECT_TRUE(std::isnan(s.cloud(1, 1).z));
+    EXPECT_TRUE(std::isnan(s.cloud(2, 1).z));
+    EXPECT_FLOAT_EQ(s.cloud(3, 2).x, 0.03f);
+    EXPECT_EQ(countValid(s.cloud), 10u);
+  }
+}
+
+TEST(SceneCloud, UnorganizedPlyHasHeightOne) {
+  TempDir dir;
+  Cloud c;
+  for (int i = 0; i < 50; ++i) c.push_back(pcl::PointXYZ(0.001f * static_cast<float>(i), 0, 0.6f));
+  pcl::io::savePLYFileBinary((dir / "u.ply").string(), c);
+  const SceneScan s = readSceneCloud(dir / "u.ply");
+  EXPECT_EQ(s.cloud.height, 1u);
+  EXPECT_EQ(s.cloud.size(), 50u);
+  EXPECT_TRUE(s.colour.empty());
+}
+
+TEST(SceneCloud, ColoursOfAnOrganizedCloudBecomeTheSceneImage) {
+  TempDir dir;
+  pcl::PointCloud<pcl::PointXYZRGB> c(2, 2);
+  for (auto& p : c.points) {
+    p.x = 0.1f;
+    p.y = 0.1f;
+    p.z = 0.5f;
+    p.r = 200;
+    p.g = 10;
+    p.b = 20;
+  }
+  pcl::io::savePLYFileBinary((dir / "c.ply").string(), c);
+  const SceneScan s = readSceneCloud(dir / "c.ply");
+  ASSERT_EQ(s.colour.rows, 2);
+  EXPECT_EQ(s.colour(1, 1), cv::Vec3b(20, 10, 200));  // BGR
+}
+
+TEST(SceneCloud, APlyWithoutXyzIsAnError) {
+  TempDir dir;
+  std::ofstream(dir / "n.ply") << "ply\nformat ascii 1.0\nelement vertex 1\nproperty float intensity\nend_header\n0.5\n";
+  try {
+    readSceneCloud(dir / "n.ply");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("x, y, z"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Mask, AnyNonZeroChannelIsInsideAndAlphaIsIgnored) {
+  TempDir dir;
+  cv::Mat4b rgba(5, 5, cv::Vec4b(0, 0, 0, 255));
+  rgba(2, 3) = cv::Vec4b(0, 9, 0, 255);
+  cv::imwrite((dir / "m.png").string(), rgba);
+  const cv::Mat1b m = readMask(dir / "m.png");
+  EXPECT_EQ(cv::countNonZero(m), 1);
+  EXPECT_EQ(m(2, 3), 255);
+  cv::Mat_<std::uint16_t> deep(4, 4, std::uint16_t(0));
+  deep(0, 0) = 1000;
+  cv::imwrite((dir / "d.png").string(), deep);
+  EXPECT_EQ(cv::countNonZero(readMask(dir / "d.png")), 1);
+  std::ofstream(dir / "bad.png") << "not a png";
+  EXPECT_THROW(readMask(dir / "bad.png"), InputError);
+}
+
+TEST(Task, RelativePathsResolveAgainstTheTaskFolderAndCameraIsOptional) {
+  TempDir dir;
+  std::filesystem::create_directories(dir / "sub");
+  writeJsonFileAtomic(dir / "sub" / "task.json",
+                      Json{{"type", "unidiffgrasp.task"}, {"version", 1}, {"id", "x"}, {"instruction", "pour water"},
+                           {"object", "kettle"}, {"parts", {"handle"}}, {"mode", "single"}, {"scene", "scene.ply"},
+                           {"object_mask", nullptr}, {"part_masks", {"/abs/part.png"}}});
+  const Task t = loadTask(dir / "sub" / "task.json");
+  EXPECT_EQ(t.scene, std::filesystem::absolute(dir / "sub") / "scene.ply");
+  EXPECT_EQ(t.part_masks.at(0), std::filesystem::path("/abs/part.png"));
+  EXPECT_FALSE(t.object_mask.has_value());
+  EXPECT_FALSE(t.camera.has_value());
+  EXPECT_EQ(t.mode, ArmMode::Single);
+}
+
+TEST(Result, IsWrittenWholeWithTheContractFields) {
+  TempDir dir;
+  Result r;
+  r.id = "abc";
+  r.mode = ArmMode::Dual;
+  r.status = ResultStatus::Ok;
+  GraspResult g;
+  g.arm = "left";
+  g.T_base_grasp.translation() = Eigen::Vector3d(0.7, 0.1, -0.1);
+  g.width = 0.02;
+  g.open_width = 0.0577;
+  g.joint_positions = {{"left_s0", 0.1}};
+  r.grasps.push_back(g);
+  r.candidates = {{"sampled", 256}};
+  r.timing_ms = {{"diffusion", 12.5}};
+  writeResult(dir / "result.json", r);
+  const Json j = readJsonFile(dir / "result.json");
+  EXPECT_EQ(j["type"], "unidiffgrasp.result");
+  EXPECT_EQ(j["mode"], "dual");
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_DOUBLE_EQ(j["grasps"][0]["T_base_grasp"][1][3].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(j["grasps"][0]["joint_positions"]["left_s0"].get<double>(), 0.1);
+  EXPECT_FALSE(j.contains("reason"));
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
+  EXPECT_EQ(files, 1);  // no temporary left
+}
+
+TEST(Transform, RigidityChecksAndReorthonormalisation) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  EXPECT_TRUE(isRigid(m));
+  m.topLeftCorner<3, 3>() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  EXPECT_TRUE(isRigid(m));
+  Eigen::Matrix4d mirror = Eigen::Matrix4d::Identity();
+  mirror(2, 2) = -1;  // det -1
+  EXPECT_FALSE(isRigid(mirror));
+  Eigen::Matrix4d nan = Eigen::Matrix4d::Identity();
+  nan(0, 3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(isRigid(nan));
+  EXPECT_THROW(toIsometry(mirror, "T"), InputError);
+  Eigen::Matrix4d rounded = m;
+  rounded(0, 0) += 3e-6;  // file round-off is accepted and cleaned up
+  const Isometry3 t = toIsometry(rounded, "T");
+  EXPECT_LT((t.linear().transpose() * t.linear() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  EXPECT_NEAR(rotationAngle(Eigen::Matrix3d::Identity(), m.topLeftCorner<3, 3>()), M_PI, 1e-9);
+  EXPECT_NEAR(rotationAngle(Eigen::Matrix3d::Identity(), Eigen::AngleAxisd(1e-5, Eigen::Vector3d::UnitZ()).toRotationMatrix()),
+              1e-5, 1e-12);
+}
