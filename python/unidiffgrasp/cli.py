@@ -1,0 +1,90 @@
+"""The ``unidiffgrasp`` console script: one subcommand per job.
+
+unidiffgrasp scene --category mug --seed 3 --out DIR    render a synthetic scene with ground truth
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+from .messages import MessageError, load_rig
+
+
+def _cmd_scene(args: argparse.Namespace) -> int:
+    from .world.generate import make_scene
+    from .world.noise import DepthNoise
+    from .world.scene import SceneConfig
+
+    cfg = SceneConfig(image_scale=args.scale, noise=DepthNoise(enabled=not args.no_noise), shadows=not args.no_shadows)
+    if args.distractors is not None:
+        cfg = replace(cfg, distractors=(args.distractors, args.distractors))
+    rig = load_rig(args.rig) if args.rig else load_rig()
+    out = make_scene(args.category, args.seed, Path(args.out), cfg, rig)
+    t = out.timing_s
+    vis = ", ".join(f"{p} {out.scene.visibility.get(p, 0):.2f}" for p in out.scene.task_parts)
+    print(
+        f"{args.out}: {args.category} seed {args.seed}, {len(out.scene.objects) - 1} distractors, "
+        f"parts visible {vis}; {t['total']:.2f} s (layout {t['layout']:.2f}, render {t['render']:.2f}, "
+        f"noise {t['noise']:.2f}, write {t['write']:.2f})"
+    )
+    return 0
+
+
+def _count(text: str) -> int:
+    n = int(text)
+    if not 0 <= n <= 8:
+        raise argparse.ArgumentTypeError(f"{text} is not a distractor count in 0..8")
+    return n
+
+
+def _scale(text: str) -> float:
+    x = float(text)
+    if not 0.05 <= x <= 2.0:
+        raise argparse.ArgumentTypeError(f"{text} is not an image scale in 0.05..2")
+    return x
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from .world.objects import CATEGORIES
+
+    ap = argparse.ArgumentParser(prog="unidiffgrasp", description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    sc = sub.add_parser(
+        "scene",
+        help="render a synthetic RGB-D scene with ground truth",
+        description="Render one synthetic scene (table, target object, distractors) as the binary's inputs "
+        "(scene.ply, rgb.png, masks, task.json) plus ground truth in DIR/gt/.",
+    )
+    sc.add_argument("--category", required=True, choices=sorted(CATEGORIES), help="target object category")
+    sc.add_argument("--seed", type=int, default=0, help="scene seed; same seed, same scene (default: 0)")
+    sc.add_argument("--out", required=True, metavar="DIR", help="output folder (created; files in it are replaced)")
+    sc.add_argument("--no-noise", action="store_true", help="no depth or colour noise")
+    sc.add_argument(
+        "--distractors",
+        type=_count,
+        default=None,
+        metavar="N",
+        help="exact distractor count (default: 0 to 3 at random)",
+    )
+    sc.add_argument("--scale", type=_scale, default=1.0, metavar="S", help="image scale, 1 = 1280x720 (default: 1)")
+    sc.add_argument("--no-shadows", action="store_true", help="no cast shadows in rgb.png (faster)")
+    sc.add_argument("--rig", default=None, help="rig description (default: models/baxter/rig.json)")
+    sc.set_defaults(func=_cmd_scene)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (MessageError, ValueError, OSError) as e:
+        print(f"unidiffgrasp {args.command}: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

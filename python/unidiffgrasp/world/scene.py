@@ -1,0 +1,253 @@
+"""Synthetic scenes: a table in front of the robot, one target object of a
+category standing upright at a random yaw and place, 0-3 distractors that do
+not overlap it, and the rig's camera perturbed a little per scene.
+
+Frames: everything is placed in the robot base frame; an object's pose is
+``T_base_object`` (its frame: z up, standing on z = 0). The camera pose is
+``T_base_camera`` (optical frame).
+
+Randomness: one seed; independent streams for the target's shape, the
+camera, the distractors' shapes, the layout and the sensor noise, so that
+changing one (e.g. the noise) leaves the others as they were.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import trimesh
+
+from ..messages import Camera, Rig
+from .mesh import PartMesh, rot_z, translation
+from .noise import DepthNoise
+from .objects import ObjectInstance, get_category, make_distractor
+from .render import MATERIAL_PLAIN, MATERIAL_WOOD, Render, RenderMesh, render
+
+TABLE_INSTANCE = 1
+TARGET_INSTANCE = 2
+TABLE_COLOUR = [176, 132, 88]
+
+STREAM_OBJECT, STREAM_CAMERA, STREAM_DISTRACTORS, STREAM_LAYOUT, STREAM_NOISE = 1, 2, 3, 4, 5
+
+
+def stream(seed: int, which: int) -> np.random.Generator:
+    return np.random.default_rng(np.random.SeedSequence([int(seed), which]))
+
+
+@dataclass
+class SceneConfig:
+    """Parameters of scene generation (lengths in m, angles in degrees)."""
+
+    image_scale: float = 1.0  # 1 = the rig's 1280 x 720; tests use smaller
+    distractors: tuple[int, int] = (0, 3)  # inclusive range of the distractor count
+    target_x: tuple[float, float] = (0.55, 0.80)  # base frame
+    target_y_max: float = 0.25  # |y| in the base frame
+    distractor_x: tuple[float, float] = (0.40, 1.00)
+    distractor_y_max: float = 0.45
+    clearance: float = 0.02  # between footprint circles
+    camera_sigma_t: float = 0.003  # m per axis
+    camera_sigma_r: float = 0.6  # deg per axis (about 1 deg in all)
+    noise: DepthNoise = field(default_factory=DepthNoise)
+    min_part_visible: float = 0.6  # share of each task part left unoccluded by distractors
+    min_part_pixels: int = 300  # at full resolution
+    layout_attempts: int = 40
+    shadows: bool = True
+
+
+@dataclass
+class Table:
+    top_z: float  # m, base frame
+    centre_xy: tuple[float, float]
+    size_xy: tuple[float, float]
+    thickness: float = 0.04
+
+    def mesh(self) -> trimesh.Trimesh:
+        m = trimesh.creation.box(extents=[self.size_xy[0], self.size_xy[1], self.thickness])
+        m.apply_translation([self.centre_xy[0], self.centre_xy[1], self.top_z - self.thickness / 2])
+        return m
+
+
+@dataclass
+class PlacedObject:
+    instance_id: int
+    role: str  # "target" | "distractor"
+    instance: ObjectInstance
+    T_base_object: np.ndarray
+
+    def shape_base(self) -> PartMesh:
+        return self.instance.shape.transformed(self.T_base_object)
+
+
+@dataclass
+class Scene:
+    seed: int
+    category: str
+    mode: str
+    task_parts: list[str]
+    instruction: str
+    table: Table
+    objects: list[PlacedObject]
+    camera: Camera
+    camera_nominal: Camera
+    layout_attempts: int = 1
+    visibility: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def target(self) -> PlacedObject:
+        return self.objects[0]
+
+    def render_mesh(self, only_target: bool = False) -> RenderMesh:
+        table = self.table.mesh()
+        items = [(table, TABLE_INSTANCE, np.zeros(len(table.faces), np.int16), [TABLE_COLOUR], MATERIAL_WOOD)]
+        for o in self.objects if not only_target else self.objects[:1]:
+            s = o.shape_base()
+            items.append((s.mesh, o.instance_id, s.face_part, s.colours, MATERIAL_PLAIN))
+        return RenderMesh.build(items)
+
+
+def scaled_camera(camera: Camera, scale: float) -> Camera:
+    if scale == 1.0:
+        return replace(camera, T_base_camera=camera.T_base_camera.copy())
+    return Camera(
+        fx=camera.fx * scale,
+        fy=camera.fy * scale,
+        cx=(camera.cx + 0.5) * scale - 0.5,
+        cy=(camera.cy + 0.5) * scale - 0.5,
+        width=int(round(camera.width * scale)),
+        height=int(round(camera.height * scale)),
+        T_base_camera=camera.T_base_camera.copy(),
+    )
+
+
+def _so3_exp(w: np.ndarray) -> np.ndarray:
+    th = float(np.linalg.norm(w))
+    K = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    if th < 1e-12:
+        return np.eye(3) + K
+    return np.eye(3) + np.sin(th) / th * K + (1 - np.cos(th)) / th**2 * (K @ K)
+
+
+def perturb_camera(camera: Camera, rng: np.random.Generator, sigma_t: float, sigma_r_deg: float) -> Camera:
+    """The camera moved by a small random motion expressed in its own frame."""
+    delta = np.eye(4)
+    delta[:3, :3] = _so3_exp(rng.standard_normal(3) * np.deg2rad(sigma_r_deg))
+    delta[:3, 3] = rng.standard_normal(3) * sigma_t
+    return replace(camera, T_base_camera=camera.T_base_camera @ delta)
+
+
+def _view_azimuth(camera: Camera, xy: np.ndarray) -> float:
+    c = camera.T_base_camera[:3, 3]
+    return float(np.arctan2(xy[1] - c[1], xy[0] - c[0]))
+
+
+def _projects_inside(camera: Camera, p_base: np.ndarray, margin_px: float) -> bool:
+    T_camera_base = np.linalg.inv(camera.T_base_camera)
+    p = T_camera_base[:3, :3] @ p_base + T_camera_base[:3, 3]
+    if p[2] <= 0.1:
+        return False
+    u = camera.fx * p[0] / p[2] + camera.cx
+    v = camera.fy * p[1] / p[2] + camera.cy
+    return margin_px <= u <= camera.width - 1 - margin_px and margin_px <= v <= camera.height - 1 - margin_px
+
+
+def _on_table(table: Table, xy: np.ndarray, radius: float) -> bool:
+    lo = np.asarray(table.centre_xy) - np.asarray(table.size_xy) / 2 + radius
+    hi = np.asarray(table.centre_xy) + np.asarray(table.size_xy) / 2 - radius
+    return bool(np.all(xy >= lo) and np.all(xy <= hi))
+
+
+def _part_visibility(scene: Scene, camera_small: Camera, scale: float) -> dict[str, float]:
+    """For each task part: share of its pixels (target alone) still seen in the full scene."""
+    alone = render(scene.render_mesh(only_target=True), camera_small, shadows=False)
+    full = render(scene.render_mesh(), camera_small, shadows=False)
+    names = scene.target.instance.shape.part_names
+    out = {}
+    for part in scene.task_parts:
+        k = names.index(part)
+        n_alone = np.count_nonzero((alone.instance == TARGET_INSTANCE) & (alone.part == k))
+        n_full = np.count_nonzero((full.instance == TARGET_INSTANCE) & (full.part == k))
+        out[part] = n_full / n_alone if n_alone else 0.0
+        out[part + "_pixels"] = n_alone / (scale * scale)
+    return out
+
+
+def generate_scene(category: str, seed: int, rig: Rig, config: SceneConfig | None = None) -> Scene:
+    cfg = config or SceneConfig()
+    cat = get_category(category)
+    target = cat.make(stream(seed, STREAM_OBJECT))
+    camera = perturb_camera(rig.camera, stream(seed, STREAM_CAMERA), cfg.camera_sigma_t, cfg.camera_sigma_r)
+    rng_d = stream(seed, STREAM_DISTRACTORS)
+    n_distractors = int(rng_d.integers(cfg.distractors[0], cfg.distractors[1] + 1))
+    distractors = [make_distractor(rng_d) for _ in range(n_distractors)]
+    table = Table(rig.table_top_z, rig.table_centre_xy, rig.table_size_xy)
+    rng = stream(seed, STREAM_LAYOUT)
+    check_scale = 0.25
+    cam_small = scaled_camera(camera, check_scale)
+
+    best: Scene | None = None
+    best_score = -1.0
+    r_target = target.shape.footprint_radius()
+    for attempt in range(1, cfg.layout_attempts + 1):
+        xy = np.array([rng.uniform(*cfg.target_x), rng.uniform(-cfg.target_y_max, cfg.target_y_max)])
+        yaw = cat.sample_yaw(rng, _view_azimuth(camera, xy))
+        T = translation(xy[0], xy[1], table.top_z) @ rot_z(yaw)
+        placed = [PlacedObject(TARGET_INSTANCE, "target", target, T)]
+        circles = [(xy, r_target)]
+        for i, d in enumerate(distractors):
+            r = d.shape.footprint_radius()
+            for _ in range(200):
+                dxy = np.array(
+                    [rng.uniform(*cfg.distractor_x), rng.uniform(-cfg.distractor_y_max, cfg.distractor_y_max)]
+                )
+                dyaw = rng.uniform(-np.pi, np.pi)
+                free = all(np.linalg.norm(dxy - c) >= r + rc + cfg.clearance for c, rc in circles)
+                if (
+                    free
+                    and _on_table(table, dxy, r)
+                    and _projects_inside(camera, np.array([dxy[0], dxy[1], table.top_z]), 60.0)
+                ):
+                    placed.append(
+                        PlacedObject(
+                            TARGET_INSTANCE + 1 + i,
+                            "distractor",
+                            d,
+                            translation(dxy[0], dxy[1], table.top_z) @ rot_z(dyaw),
+                        )
+                    )
+                    circles.append((dxy, r))
+                    break
+        scene = Scene(
+            seed, category, cat.mode, list(cat.task_parts), cat.instruction, table, placed, camera, rig.camera, attempt
+        )
+        vis = _part_visibility(scene, cam_small, check_scale)
+        scene.visibility = vis
+        score = min(
+            min(vis[p] for p in cat.task_parts),
+            min(vis[p + "_pixels"] for p in cat.task_parts) / cfg.min_part_pixels,
+        )
+        if score > best_score:
+            best, best_score = scene, score
+        if all(vis[p] >= cfg.min_part_visible and vis[p + "_pixels"] >= cfg.min_part_pixels for p in cat.task_parts):
+            break
+    assert best is not None
+    return best
+
+
+def render_scene(scene: Scene, config: SceneConfig | None = None) -> tuple[Render, Camera]:
+    cfg = config or SceneConfig()
+    cam = scaled_camera(scene.camera, cfg.image_scale)
+    return render(scene.render_mesh(), cam, shadows=cfg.shadows), cam
+
+
+__all__ = [
+    "PlacedObject",
+    "Scene",
+    "SceneConfig",
+    "Table",
+    "generate_scene",
+    "perturb_camera",
+    "render_scene",
+    "scaled_camera",
+    "stream",
+]
