@@ -42,6 +42,11 @@ endif()
 if(UNIDIFF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen switches to its own aligned allocator under ASan (__SANITIZE_ADDRESS__),
+  # while PCL's prebuilt libraries use plain malloc: points allocated in PCL and
+  # freed here would then corrupt the heap. glibc's (and ASan's) malloc is 16-byte
+  # aligned on x86_64, so keep Eigen on malloc as PCL does.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # ---- the runtime library ----------------------------------------------------

@@ -1,12 +1,11 @@
 // unidiff_bench: the speed and quality benchmarks, one subcommand each.
-#include <cstdio>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
+#include "unidiff/app/cli_program.hpp"
 #include "unidiff/bench/grounding_benchmark.hpp"
 #include "unidiff/bench/ik_benchmark.hpp"
-#include "unidiff/common/error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"UniDiffGrasp benchmarks: speed and quality figures printed beside the paper's", "unidiff_bench"};
@@ -15,7 +14,7 @@ int main(int argc, char** argv) {
   int ik_n = 1000;
   std::uint64_t ik_seed = 1;
   auto* ik = app.add_subcommand("ik", "inverse kinematics: success rate, median and p95 solve time, table-top reachability");
-  ik->add_option("--poses", ik_n, "random reachable poses per arm")->capture_default_str();
+  ik->add_option("--poses", ik_n, "random reachable poses per arm")->capture_default_str()->check(CLI::PositiveNumber);
   ik->add_option("--seed", ik_seed, "random seed")->capture_default_str();
 
   std::string task = "demo/mug/task.json";
@@ -24,23 +23,8 @@ int main(int argc, char** argv) {
   grounding->add_option("--task", task, "task.json of the scene to ground")->capture_default_str();
   grounding->add_option("--runs", runs, "repetitions")->capture_default_str()->check(CLI::PositiveNumber);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "unidiff_bench: error: %s (see --help)\n", e.what());
-    return e.get_exit_code() != 0 ? e.get_exit_code() : 2;
-  }
-  try {
+  return unidiff::runCliProgram("unidiff_bench", app, argc, argv, [&] {
     if (ik->parsed()) return unidiff::runIkBenchmark(ik_n, ik_seed, std::cout);
-    if (grounding->parsed()) return unidiff::runGroundingBenchmark(task, runs, std::cout);
-  } catch (const unidiff::InputError& e) {
-    std::fprintf(stderr, "unidiff_bench: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "unidiff_bench: internal error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return unidiff::runGroundingBenchmark(task, runs, std::cout);
+  });
 }

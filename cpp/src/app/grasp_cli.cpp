@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "unidiff/app/cli_program.hpp"
 #include "unidiff/common/error.hpp"
 #include "unidiff/common/paths.hpp"
 #include "unidiff/config.hpp"
@@ -185,23 +186,7 @@ int runGraspCli(int argc, char** argv) {
   app.add_flag("--quiet", o.quiet, "print nothing on success");
   addConfigOptions(app, cfg);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "unidiff_grasp: error: %s (see --help)\n", e.what());
-    return e.get_exit_code() != 0 ? e.get_exit_code() : 2;
-  }
-  try {
-    return plan(o, cfg);
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "unidiff_grasp: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "unidiff_grasp: internal error: %s\n", e.what());
-    return 1;
-  }
+  return runCliProgram("unidiff_grasp", app, argc, argv, [&] { return plan(o, cfg); });
 }
 
 }  // namespace unidiff
