@@ -14,6 +14,7 @@
 #include "unidiff/common/paths.hpp"
 #include "unidiff/config.hpp"
 #include "unidiff/grounding/grounding.hpp"
+#include "unidiff/io/atomic_write.hpp"
 #include "unidiff/io/mask.hpp"
 #include "unidiff/io/overlay.hpp"
 #include "unidiff/io/result.hpp"
@@ -110,11 +111,8 @@ int plan(const GraspOptions& o, const PlannerConfig& cfg) {
   }
   if (o.samples <= 0) throw InputError("--samples", "must be positive");
   const std::filesystem::path out(o.out);
-  {
-    std::error_code ec;
-    const auto dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
-    if (!std::filesystem::is_directory(dir, ec)) throw InputError(o.out, "output folder does not exist");
-  }
+  requireOutputFolder(out);  // refuse bad output paths before any work
+  if (!o.render.empty()) requireOutputFolder(o.render);
 
   const SceneScan scan = readSceneCloud(in.scene);
   GroundingInputs gi;

@@ -1,12 +1,11 @@
 #include "unidiff/io/json_file.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "unidiff/common/error.hpp"
+#include "unidiff/io/atomic_write.hpp"
 
 namespace unidiff {
 
@@ -26,27 +25,12 @@ Json readJsonFile(const std::filesystem::path& file) {
 }
 
 void writeJsonFileAtomic(const std::filesystem::path& file, const Json& doc) {
-  const std::string name = file.string();
-  const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) throw InputError(name, "output folder does not exist");
-  const std::filesystem::path tmp = dir / ("." + file.filename().string() + ".tmp." + std::to_string(::getpid()));
-  {
+  writeAtomically(file, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw InputError(name, "cannot open a temporary file for writing in " + dir.string());
     out << doc.dump(2) << '\n';
     out.flush();
-    if (!out) {
-      out.close();
-      std::filesystem::remove(tmp, ec);
-      throw InputError(name, "write failed");
-    }
-  }
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(name, "cannot rename the temporary file into place");
-  }
+    return static_cast<bool>(out);
+  });
 }
 
 void requireTypeVersion(const Json& doc, const std::string& type, int version, const std::string& input) {

@@ -1,12 +1,12 @@
 #include "unidiff/io/overlay.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <unistd.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "unidiff/common/error.hpp"
+#include "unidiff/io/atomic_write.hpp"
 
 namespace unidiff {
 
@@ -45,26 +45,7 @@ void drawPoints(cv::Mat3b& image, const Cloud& points_base, const Camera& camera
 }
 
 void writeImageAtomic(const std::filesystem::path& file, const cv::Mat& image) {
-  const std::string name = file.string();
-  const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) throw InputError(name, "output folder does not exist");
-  const std::filesystem::path tmp = dir / ("." + file.stem().string() + ".tmp" + std::to_string(::getpid()) + ".png");
-  bool ok = false;
-  try {
-    ok = cv::imwrite(tmp.string(), image);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(name, "cannot write the image");
-  }
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(name, "cannot rename the temporary image into place");
-  }
+  writeAtomically(file, [&](const std::filesystem::path& tmp) { return cv::imwrite(tmp.string(), image); });
 }
 
 }  // namespace unidiff
