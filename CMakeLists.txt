@@ -26,6 +26,7 @@ find_package(NLopt REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Qhull REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
 # Bullet's extras are plain libraries beside the core ones, not in BULLET_LIBRARIES.
@@ -65,11 +66,11 @@ target_link_libraries(unidiff PUBLIC
   Eigen3::Eigen fcl ${PCL_LIBRARIES} ${OpenCV_LIBS}
   ${BULLET_LIBRARIES} ${BULLET_HACD_LIBRARY} ${BULLET_CONVEXDECOMPOSITION_LIBRARY}
   ${urdfdom_LIBRARIES} ${orocos_kdl_LIBRARIES} NLopt::nlopt_cxx
-  nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
+  nlohmann_json::nlohmann_json CLI11::CLI11 Qhull::qhull_r Threads::Threads)
 set_target_properties(unidiff PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- thin programs ----------------------------------------------------------
-foreach(app unidiff_grasp unidiff_bench)
+foreach(app unidiff_grasp unidiff_bench unidiff_label)
   add_executable(${app} cpp/apps/${app}.cpp)
   target_link_libraries(${app} PRIVATE unidiff)
   target_compile_options(${app} PRIVATE ${UNIDIFF_WARNINGS})

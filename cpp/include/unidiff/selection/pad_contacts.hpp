@@ -1,0 +1,34 @@
+#pragma once
+// Where the two pads of a parallel-jaw gripper touch an object when they
+// close from an opening: the +y side meets the surface point of largest y in
+// the closing region, the -y side the one of smallest y (grasp frame), the
+// fingers' recess behind the pad faces taken into account.
+#include <vector>
+
+#include "unidiff/common/transform.hpp"
+#include "unidiff/robot/gripper.hpp"
+#include "unidiff/selection/force_closure.hpp"
+#include "unidiff/selection/surface_points.hpp"
+
+namespace unidiff {
+
+struct PadContactConfig {
+  double patch_tolerance = 0.003;  ///< m; points this close to the first-touch plane form the contact patch (pad compliance)
+  int max_patch_points = 4;         ///< contacts kept per pad (spread over the patch) for the wrench hull
+};
+
+struct PadContacts {
+  bool touching = false;       ///< surface points lie between the closing pads
+  double width = 0;            ///< m; pad gap at contact (largest minus smallest y of those points)
+  bool within_pads = false;    ///< both first-touch patches lie on the pads, not on the fingers above them
+  std::vector<Contact> plus;   ///< +y pad's contact patch (base frame, inward normals = -outward)
+  std::vector<Contact> minus;  ///< -y pad's contact patch
+  int part_plus = -1;          ///< majority part label of each patch (-1 none)
+  int part_minus = -1;
+};
+
+/// Contacts of the gripper at `T_base_grasp`, closing from `open_width`.
+PadContacts findPadContacts(const GripperModel& gripper, const SurfacePoints& surface, const Isometry3& T_base_grasp,
+                            double open_width, const PadContactConfig& cfg = {});
+
+}  // namespace unidiff
