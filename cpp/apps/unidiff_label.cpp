@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
   app.add_option("--parts", parts, ".npy with a part index per face");
   app.add_option("--out", out, "output folder");
   app.add_option("--seed", single.seed, "seed")->capture_default_str();
+  std::string grasps_in;
+  app.add_option("--grasps-in", grasps_in, "label these poses (.npy, N x 4 x 4, T_object_grasp) instead of sampling");
   app.add_option("--list", list, "file of jobs, one per line: mesh.ply parts.npy out_dir seed");
   app.add_option("--threads", threads, "worker threads")->capture_default_str();
   app.add_option("--antipodal", cfg.antipodal, "antipodal candidates per object")->capture_default_str();
@@ -72,6 +74,7 @@ int main(int argc, char** argv) {
       single.mesh = mesh;
       single.parts = parts;
       single.out_dir = out;
+      single.grasps_in = grasps_in;
       jobs.push_back(single);
     }
     const GripperCollisionModel gripper(GripperModel::loadDefault());

@@ -224,3 +224,25 @@ TEST_F(Cli, UnknownFlagIsOneLine) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("--scnee"), std::string::npos) << r.err;
 }
+
+TEST_F(Cli, WatchChannelPlansEachTaskAndReportsBadOnesWithoutStopping) {
+  const auto channel = dir / "channel";
+  std::filesystem::create_directories(channel / "tasks");
+  Json t = taskJson(halfScene());
+  for (const char* key : {"scene", "object_mask"}) t[key] = (dir / t[key].get<std::string>()).string();
+  t["part_masks"] = {(dir / "part_mask.png").string()};
+  t["id"] = "first";
+  writeJsonFileAtomic(channel / "tasks" / "a.json", t);
+  writeText("channel/tasks/b.json", "{ not json");
+  t["id"] = "second";
+  writeJsonFileAtomic(channel / "tasks" / "c.json", t);
+  const RunResult r = runProgram(UNIDIFF_GRASP_EXE, {"--watch", channel.string(), "--watch-idle", "0.5", "--quiet"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(readJsonFile(channel / "results" / "first.json")["status"], "no_model");
+  EXPECT_EQ(readJsonFile(channel / "results" / "second.json")["id"], "second");
+  EXPECT_TRUE(std::filesystem::exists(channel / "results" / "first.png"));
+  EXPECT_TRUE(std::filesystem::exists(channel / "results" / "b.error"));
+  EXPECT_NE(r.err.find("b.json"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(channel / "tasks" / "done" / "a.json"));
+  EXPECT_FALSE(std::filesystem::exists(channel / "tasks" / "a.json"));
+}

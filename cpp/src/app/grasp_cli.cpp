@@ -1,6 +1,10 @@
 #include "unidiff/app/grasp_cli.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <thread>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -36,6 +40,8 @@ struct GraspOptions {
   std::string render;
   std::string weights;
   bool quiet = false;
+  std::string watch;
+  double watch_idle_s = 0;
 };
 
 /// Everything one plan needs, after the task file and the flags are merged.
@@ -157,6 +163,55 @@ int plan(const GraspOptions& o, const PlannerConfig& cfg) {
   return 0;
 }
 
+/// Serves a channel folder: each DIR/tasks/*.json (written atomically by the
+/// Python layer) is planned into DIR/results/<id>.json (+ <id>.png), then moved
+/// to DIR/tasks/done/. A bad task gets DIR/results/<file>.error (one line) and
+/// the loop goes on. Stops when DIR/stop exists or after `idle_s` seconds
+/// without a task (0 = never).
+int serveChannel(const GraspOptions& base, const PlannerConfig& cfg) {
+  namespace fs = std::filesystem;
+  const fs::path dir(base.watch);
+  const fs::path tasks = dir / "tasks", results = dir / "results", done = tasks / "done";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(base.watch, "channel folder does not exist");
+  fs::create_directories(tasks);
+  fs::create_directories(results);
+  fs::create_directories(done);
+  auto idle_since = std::chrono::steady_clock::now();
+  if (!base.quiet) std::printf("serving %s (tasks/*.json -> results/<id>.json)\n", dir.string().c_str());
+  std::fflush(stdout);
+  while (!fs::exists(dir / "stop", ec)) {
+    std::vector<fs::path> pending;
+    for (const auto& e : fs::directory_iterator(tasks, ec)) {
+      const std::string name = e.path().filename().string();
+      if (e.is_regular_file() && e.path().extension() == ".json" && name[0] != '.') pending.push_back(e.path());
+    }
+    std::sort(pending.begin(), pending.end());
+    for (const fs::path& task : pending) {
+      GraspOptions o = base;
+      o.task = task.string();
+      try {
+        const std::string id = loadTask(task).id;
+        o.out = (results / (id + ".json")).string();
+        o.render = (results / (id + ".png")).string();
+        plan(o, cfg);
+      } catch (const std::exception& e) {
+        std::ofstream(results / (task.stem().string() + ".error")) << e.what() << '\n';
+        std::fprintf(stderr, "unidiff_grasp: error: %s\n", e.what());
+      }
+      fs::rename(task, done / task.filename(), ec);
+      if (ec) fs::remove(task, ec);
+      idle_since = std::chrono::steady_clock::now();
+    }
+    if (base.watch_idle_s > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - idle_since).count() > base.watch_idle_s) {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return 0;
+}
+
 }  // namespace
 
 int runGraspCli(int argc, char** argv) {
@@ -182,9 +237,12 @@ int runGraspCli(int argc, char** argv) {
   app.add_option("--render", o.render, "PNG of the scene with what was grounded and chosen drawn in");
   app.add_option("--weights", o.weights, "exported energy weights file");
   app.add_flag("--quiet", o.quiet, "print nothing on success");
+  app.add_option("--watch", o.watch, "serve a channel folder: DIR/tasks/*.json -> DIR/results/<id>.json (+ .png)");
+  app.add_option("--watch-idle", o.watch_idle_s, "with --watch: stop after this many seconds without a task (0 = never; "
+                                                  "creating DIR/stop also stops it)")->capture_default_str();
   addConfigOptions(app, cfg);
 
-  return runCliProgram("unidiff_grasp", app, argc, argv, [&] { return plan(o, cfg); });
+  return runCliProgram("unidiff_grasp", app, argc, argv, [&] { return o.watch.empty() ? plan(o, cfg) : serveChannel(o, cfg); });
 }
 
 }  // namespace unidiff

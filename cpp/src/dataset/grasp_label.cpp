@@ -43,7 +43,9 @@ GraspLabel labelGrasp(const GripperModel& gripper, const std::function<bool(cons
   l.part_plus = pc.part_plus;
   l.part_minus = pc.part_minus;
   l.antipodal_angle = antipodalAngle(meanContact(pc.plus), meanContact(pc.minus));
-  if (!l.width_ok) return l;  // nothing to squeeze: no force closure (and the hull is the costly part)
+  // The wrench hull is the costly part (a 6-D qhull): evaluated only for grasps
+  // that pass every other check, the only ones force closure can make positive.
+  if (!l.collision_free || !l.width_ok || !l.within_pads) return l;
   std::vector<Contact> all = pc.plus;
   all.insert(all.end(), pc.minus.begin(), pc.minus.end());
   const Eigen::Vector3d centre = T_base_grasp * gripper.graspCentre();

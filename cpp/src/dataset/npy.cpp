@@ -11,51 +11,98 @@
 
 namespace unidiff {
 
+namespace {
+
+struct NpyHeader {
+  char kind = 0;  ///< 'i', 'u' or 'f'
+  int bytes = 0;
+  std::vector<std::size_t> shape;
+};
+
+NpyHeader readHeader(std::ifstream& in, const std::string& name) {
+  char magic[8];
+  if (!in.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0) throw InputError(name, "not a .npy file");
+  std::uint32_t header_len = 0;
+  unsigned char b[4] = {0, 0, 0, 0};
+  in.read(reinterpret_cast<char*>(b), magic[6] == 1 ? 2 : 4);
+  header_len = static_cast<std::uint32_t>(b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<std::uint32_t>(b[3]) << 24));
+  std::string header(header_len, '\0');
+  if (!in.read(header.data(), header_len)) throw InputError(name, "truncated .npy header");
+  std::smatch m;
+  if (!std::regex_search(header, m, std::regex("'descr':\\s*'([<|])([iuf])([1248])'"))) {
+    throw InputError(name, "expected a little-endian numeric array, header " + header);
+  }
+  if (std::regex_search(header, std::regex("'fortran_order':\\s*True"))) throw InputError(name, "Fortran order not supported");
+  NpyHeader h;
+  h.kind = m[2].str()[0];
+  h.bytes = std::stoi(m[3]);
+  std::smatch s;
+  if (!std::regex_search(header, s, std::regex("'shape':\\s*\\(([0-9, ]*)\\)"))) throw InputError(name, "no shape in the .npy header");
+  std::stringstream dims(s[1].str());
+  std::string d;
+  while (std::getline(dims, d, ',')) {
+    if (d.find_first_not_of(' ') != std::string::npos) h.shape.push_back(std::stoull(d));
+  }
+  return h;
+}
+
+std::size_t count(const std::vector<std::size_t>& shape) {
+  return std::accumulate(shape.begin(), shape.end(), std::size_t{1}, std::multiplies<>());
+}
+
+std::vector<unsigned char> readBody(std::ifstream& in, const NpyHeader& h, const std::string& name) {
+  std::vector<unsigned char> raw(count(h.shape) * static_cast<std::size_t>(h.bytes));
+  if (!in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size()))) {
+    throw InputError(name, "truncated .npy data");
+  }
+  return raw;
+}
+
+}  // namespace
+
 std::vector<std::int64_t> readNpyIntegers(const std::filesystem::path& file) {
   const std::string name = file.string();
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(name, "file not found");
-  char magic[8];
-  if (!in.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0) throw InputError(name, "not a .npy file");
-  std::uint32_t header_len = 0;
-  if (magic[6] == 1) {
-    unsigned char b[2];
-    in.read(reinterpret_cast<char*>(b), 2);
-    header_len = static_cast<std::uint32_t>(b[0] | (b[1] << 8));
-  } else {
-    unsigned char b[4];
-    in.read(reinterpret_cast<char*>(b), 4);
-    header_len = static_cast<std::uint32_t>(b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<std::uint32_t>(b[3]) << 24));
-  }
-  std::string header(header_len, '\0');
-  if (!in.read(header.data(), header_len)) throw InputError(name, "truncated .npy header");
-  std::smatch m;
-  if (!std::regex_search(header, m, std::regex("'descr':\\s*'([<|])([iu])([1248])'"))) {
-    throw InputError(name, "expected a little-endian integer array, header " + header);
-  }
-  const bool is_signed = m[2] == "i";
-  const int bytes = std::stoi(m[3]);
-  if (std::regex_search(header, std::regex("'fortran_order':\\s*True"))) throw InputError(name, "Fortran order not supported");
-  std::smatch s;
-  if (!std::regex_search(header, s, std::regex("'shape':\\s*\\((\\d+),?\\s*\\)"))) throw InputError(name, "expected a 1-D array");
-  const std::size_t n = std::stoull(s[1]);
-  std::vector<unsigned char> raw(n * static_cast<std::size_t>(bytes));
-  if (!in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size()))) {
-    throw InputError(name, "truncated .npy data: header declares " + std::to_string(n) + " values");
-  }
+  const NpyHeader h = readHeader(in, name);
+  if (h.kind == 'f') throw InputError(name, "expected an integer array");
+  if (h.shape.size() != 1) throw InputError(name, "expected a 1-D array");
+  const std::vector<unsigned char> raw = readBody(in, h, name);
+  const std::size_t n = h.shape[0];
+  const auto bytes = static_cast<std::size_t>(h.bytes);
   std::vector<std::int64_t> out(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t v = 0;
-    for (int b = 0; b < bytes; ++b) v |= static_cast<std::uint64_t>(raw[i * static_cast<std::size_t>(bytes) + static_cast<std::size_t>(b)]) << (8 * b);
-    if (is_signed && bytes < 8 && (v >> (8 * bytes - 1)) & 1u) v |= ~0ull << (8 * bytes);  // sign-extend
+    for (std::size_t k = 0; k < bytes; ++k) v |= static_cast<std::uint64_t>(raw[i * bytes + k]) << (8 * k);
+    if (h.kind == 'i' && bytes < 8 && ((v >> (8 * bytes - 1)) & 1u)) v |= ~0ull << (8 * bytes);  // sign-extend
     out[i] = static_cast<std::int64_t>(v);
   }
   return out;
 }
 
+std::vector<double> readNpyFloats(const std::filesystem::path& file, std::vector<std::size_t>& shape) {
+  const std::string name = file.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(name, "file not found");
+  const NpyHeader h = readHeader(in, name);
+  if (h.kind != 'f' || (h.bytes != 4 && h.bytes != 8)) throw InputError(name, "expected a float32 or float64 array");
+  const std::vector<unsigned char> raw = readBody(in, h, name);
+  shape = h.shape;
+  std::vector<double> out(count(h.shape));
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (h.bytes == 4) {
+      float f;
+      std::memcpy(&f, raw.data() + 4 * i, 4);
+      out[i] = f;
+    } else {
+      std::memcpy(&out[i], raw.data() + 8 * i, 8);
+    }
+  }
+  return out;
+}
+
 void writeNpyFloat32(const std::filesystem::path& file, const std::vector<float>& data, const std::vector<std::size_t>& shape) {
-  const std::size_t count = std::accumulate(shape.begin(), shape.end(), std::size_t{1}, std::multiplies<>());
-  if (count != data.size()) throw std::invalid_argument("writeNpyFloat32: shape does not match the data");
+  if (count(shape) != data.size()) throw std::invalid_argument("writeNpyFloat32: shape does not match the data");
   std::ostringstream dims;
   for (std::size_t i = 0; i < shape.size(); ++i) dims << shape[i] << (shape.size() == 1 || i + 1 < shape.size() ? "," : "");
   std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + dims.str() + "), }";

@@ -5,9 +5,29 @@
 #include "unidiff/collision/mesh_collider.hpp"
 #include "unidiff/dataset/labelled_mesh.hpp"
 #include "unidiff/dataset/npy.hpp"
+#include "unidiff/common/error.hpp"
 #include "unidiff/io/json_file.hpp"
 
 namespace unidiff {
+
+namespace {
+
+std::vector<SampledGrasp> readGivenGrasps(const std::filesystem::path& file) {
+  std::vector<std::size_t> shape;
+  const std::vector<double> v = readNpyFloats(file, shape);
+  if (shape.size() != 3 || shape[1] != 4 || shape[2] != 4) throw InputError(file.string(), "expected an (N, 4, 4) array of poses");
+  std::vector<SampledGrasp> out;
+  for (std::size_t i = 0; i < shape[0]; ++i) {
+    Eigen::Matrix4d m;
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) m(r, c) = v[16 * i + static_cast<std::size_t>(4 * r + c)];
+    }
+    out.push_back({toIsometry(m, file.string() + " pose " + std::to_string(i), 1e-4), GraspKind::Given});
+  }
+  return out;
+}
+
+}  // namespace
 
 LabelStats labelObject(const GripperCollisionModel& collision_model, const ObjectLabelJob& job, const LabellerConfig& cfg) {
   const auto start = std::chrono::steady_clock::now();
@@ -22,9 +42,14 @@ LabelStats labelObject(const GripperCollisionModel& collision_model, const Objec
   const auto collides = [&](const Isometry3& T, double w) { return collider.collides(T, w); };
 
   std::mt19937_64 rng(job.seed);
-  std::vector<SampledGrasp> grasps = sampleAntipodal(gripper, surface, cfg.antipodal, cfg.sampler, rng);
-  const std::vector<SampledGrasp> near = sampleNearSurface(gripper, surface, cfg.near_surface, cfg.sampler, rng);
-  grasps.insert(grasps.end(), near.begin(), near.end());
+  std::vector<SampledGrasp> grasps;
+  if (!job.grasps_in.empty()) {
+    grasps = readGivenGrasps(job.grasps_in);
+  } else {
+    grasps = sampleAntipodal(gripper, surface, cfg.antipodal, cfg.sampler, rng);
+    const std::vector<SampledGrasp> near = sampleNearSurface(gripper, surface, cfg.near_surface, cfg.sampler, rng);
+    grasps.insert(grasps.end(), near.begin(), near.end());
+  }
 
   std::vector<GraspLabel> labels;
   std::vector<Isometry3> positives;
@@ -32,7 +57,8 @@ LabelStats labelObject(const GripperCollisionModel& collision_model, const Objec
     labels.push_back(labelGrasp(gripper, collides, surface, g.T_object_grasp, open, characteristic_length, cfg.label));
     if (labels.back().positive()) positives.push_back(g.T_object_grasp);
   }
-  for (const SampledGrasp& g : perturb(positives, cfg.hard_negatives, cfg.sampler, rng)) {
+  const int hard_negatives = job.grasps_in.empty() ? cfg.hard_negatives : 0;
+  for (const SampledGrasp& g : perturb(positives, hard_negatives, cfg.sampler, rng)) {
     grasps.push_back(g);
     labels.push_back(labelGrasp(gripper, collides, surface, g.T_object_grasp, open, characteristic_length, cfg.label));
   }
@@ -66,7 +92,7 @@ LabelStats labelObject(const GripperCollisionModel& collision_model, const Objec
                            {"friction", cfg.label.force_closure.friction},
                            {"min_epsilon", cfg.label.force_closure.min_epsilon},
                            {"columns", labelColumns()},
-                           {"kinds", {"antipodal", "near_surface", "hard_negative"}},
+                           {"kinds", {"antipodal", "near_surface", "hard_negative", "given"}},
                            {"mesh", job.mesh.string()},
                            {"seed", job.seed},
                            {"grasps", stats.grasps},

@@ -24,9 +24,9 @@ struct GraspLabel {
   bool touching = false;        ///< surface lies between the closing pads
   bool within_pads = false;     ///< both first-touch patches are on the pads
   bool width_ok = false;        ///< width_min + min_squeeze <= contact width <= open width
-  bool force_closure = false;   ///< Ferrari-Canny epsilon of the pad patches above the threshold
+  bool force_closure = false;   ///< Ferrari-Canny epsilon of the pad patches above the threshold (see epsilon)
   double width = 0;             ///< m, pad gap at contact
-  double epsilon = 0;           ///< Ferrari-Canny epsilon (0 when the width is not graspable)
+  double epsilon = 0;           ///< Ferrari-Canny epsilon; evaluated only when collision_free, width_ok and within_pads (else 0)
   double antipodal_angle = 0;   ///< rad, of the patch centres and mean normals (antipodal for mu >= tan)
   int part_plus = -1, part_minus = -1;  ///< part under each pad
   bool positive() const { return collision_free && touching && within_pads && width_ok && force_closure; }

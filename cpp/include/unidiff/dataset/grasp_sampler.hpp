@@ -9,7 +9,7 @@
 
 namespace unidiff {
 
-enum class GraspKind { Antipodal = 0, NearSurface = 1, HardNegative = 2 };
+enum class GraspKind { Antipodal = 0, NearSurface = 1, HardNegative = 2, Given = 3 };
 
 struct SampledGrasp {
   Isometry3 T_object_grasp;

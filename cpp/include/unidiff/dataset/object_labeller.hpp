@@ -16,6 +16,7 @@ struct ObjectLabelJob {
   std::filesystem::path parts;      ///< .npy, a part index per face
   std::filesystem::path out_dir;    ///< receives grasps.npy, labels.npy, labels.json
   std::uint64_t seed = 0;
+  std::filesystem::path grasps_in;  ///< optional .npy (N,4,4) of T_object_grasp: label these instead of sampling
 };
 
 struct LabellerConfig {
