@@ -1,6 +1,8 @@
 """The ``unidiffgrasp`` console script: one subcommand per job.
 
 unidiffgrasp scene --category mug --seed 3 --out DIR    render a synthetic scene with ground truth
+unidiffgrasp task "I'm thirsty" --scene DIR --out T     instruction -> task.json (offline reasoner or a VLM)
+unidiffgrasp run "I'd like to stew some soup" --scene DIR   task, then the grasp binary, then a summary
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from .messages import MessageError, load_rig
+from .reasoning.decision import ReasonerError
 
 
 def _cmd_scene(args: argparse.Namespace) -> int:
@@ -74,6 +77,10 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--no-shadows", action="store_true", help="no cast shadows in rgb.png (faster)")
     sc.add_argument("--rig", default=None, help="rig description (default: models/baxter/rig.json)")
     sc.set_defaults(func=_cmd_scene)
+
+    from .reasoning.frontend import register as register_reasoning
+
+    register_reasoning(sub)
     return ap
 
 
@@ -81,7 +88,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (MessageError, ValueError, OSError) as e:
+    except (MessageError, ReasonerError, ValueError, OSError) as e:
         print(f"unidiffgrasp {args.command}: {e}", file=sys.stderr)
         return 2
 
