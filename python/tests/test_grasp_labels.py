@@ -56,7 +56,8 @@ def test_grasp_around_the_mug_handle_is_positive_and_through_the_body_negative(m
     parts = np.load(gt_dir / "object_00_parts.npy")
     handle_vertices = mesh.vertices[np.unique(mesh.faces[parts == handle_index])]
     radial = np.linalg.norm(handle_vertices[:, :2] - axis_xy, axis=1)
-    thickness = target["params"]["handle_thickness"]
+    thickness = target["params"]["handle_thickness"]  # radial, in the handle's plane
+    depth = target["params"]["handle_depth"]  # across the plane: what the pads squeeze
     outer = handle_vertices[radial > radial.max() - thickness]
     centre = outer.mean(axis=0)  # the tube's centre where it runs upright, farthest from the body
     d = np.append(centre[:2] - axis_xy, 0.0)
@@ -75,7 +76,7 @@ def test_grasp_around_the_mug_handle_is_positive_and_through_the_body_negative(m
     assert lab["collision_free"][0] == 1 and lab["within_pads"][0] == 1 and lab["force_closure"][0] == 1
     assert lab["positive"][0] == 1
     assert lab["part_plus"][0] == handle_index and lab["part_minus"][0] == handle_index
-    assert abs(lab["width"][0] - thickness) < 0.004
+    assert abs(lab["width"][0] - depth) < 0.004
     # Through the body: the gripper intersects the mug.
     assert lab["collision_free"][2] == 0 and lab["positive"][2] == 0
 

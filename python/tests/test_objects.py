@@ -52,7 +52,8 @@ def test_mug_is_watertight_labelled_and_sized(seed):
     r_cap = np.linalg.norm(caps[:, :2], axis=1)
     r_out = mug_mod._outer_radius(caps[:, 2], p)
     assert np.all(r_cap < r_out) and np.all(r_cap > r_out - p["wall"])
-    assert 0.7 * p["handle_thickness"] <= handle.extents[1] <= 0.0141  # section depth along y
+    # section depth along y: what the pads close on, within their gap (0.016-0.0577)
+    assert 0.017 - 1e-6 <= handle.extents[1] <= 0.022 + 1e-6
 
 
 @pytest.mark.parametrize("seed", SEEDS)
@@ -70,7 +71,7 @@ def test_pot_is_watertight_labelled_and_sized(seed):
     for name, side in (("handle_left", 1.0), ("handle_right", -1.0)):
         h = s.part_mesh(name)
         assert np.sign(h.centroid[1]) == side
-        assert 0.015 <= p["handle_thickness"] <= 0.03
+        assert 0.017 <= p["handle_thickness"] <= 0.03 and 0.017 <= p["handle_depth"] <= 0.03
         # clear gap between the wall and the loop's inner side, at the loop's middle
         v = h.vertices
         mid = np.abs(v[:, 0]) < 0.01
@@ -101,8 +102,8 @@ def test_same_seed_same_object_and_variety(name):
     b = cat.make(np.random.default_rng(5))
     assert np.array_equal(a.shape.mesh.vertices, b.shape.mesh.vertices)
     assert np.array_equal(a.shape.face_part, b.shape.face_part)
-    heights = {round(cat.make(np.random.default_rng(s)).shape.mesh.extents[2], 4) for s in range(20)}
-    assert len(heights) == 20
+    shapes = {tuple(np.round(cat.make(np.random.default_rng(s)).shape.mesh.extents, 6)) for s in range(20)}
+    assert len(shapes) == 20
 
 
 def test_handle_styles_vary():

@@ -50,14 +50,14 @@ class RenderMesh:
 
     @staticmethod
     def build(items: list[tuple[trimesh.Trimesh, int, np.ndarray, np.ndarray, int]]) -> RenderMesh:
-        """items: (mesh in base frame, instance id, face part (F,), part colours (P, 3), material)."""
+        """items: (mesh in base frame, instance id, face part (F,), face colours (F, 3) or one RGB, material)."""
         meshes, inst, part, col, mat = [], [], [], [], []
         for mesh, instance_id, face_part, colours, material in items:
             meshes.append(mesh)
             inst.append(np.full(len(mesh.faces), instance_id, np.uint16))
-            fp = np.asarray(face_part, np.int16)
-            part.append(fp)
-            col.append(np.asarray(colours, np.uint8).reshape(-1, 3)[fp])
+            part.append(np.asarray(face_part, np.int16))
+            c = np.asarray(colours, np.uint8).reshape(-1, 3)
+            col.append(np.broadcast_to(c, (len(mesh.faces), 3)) if len(c) == 1 else c)
             mat.append(np.full(len(mesh.faces), material, np.uint8))
         mesh = trimesh.util.concatenate(meshes)
         return RenderMesh(mesh, np.concatenate(inst), np.concatenate(part), np.vstack(col), np.concatenate(mat))
@@ -118,7 +118,7 @@ def corner_normals(mesh: trimesh.Trimesh, crease_deg: float = 30.0) -> np.ndarra
     return out.reshape(-1, 3, 3)
 
 
-class _Embree:
+class RayCaster:
     """An Embree scene of the mesh, with coordinates relative to ``origin`` (float32 precision)."""
 
     def __init__(self, mesh: trimesh.Trimesh, origin: np.ndarray) -> None:
@@ -158,7 +158,7 @@ def render(scene: RenderMesh, camera: Camera, shadows: bool = True) -> Render:
     rays_cam = pixel_rays(camera).reshape(-1, 3)
     dirs = rays_cam / np.linalg.norm(rays_cam, axis=1, keepdims=True)
     dirs_base = dirs @ np.ascontiguousarray(R.T)
-    embree = _Embree(scene.mesh, t)
+    embree = RayCaster(scene.mesh, t)
     hit = embree.first_hit(np.broadcast_to(t, dirs_base.shape), dirs_base)
     ray = np.nonzero(hit["primID"] >= 0)[0]
     tri = hit["primID"][ray].astype(np.int64)

@@ -1,6 +1,8 @@
 """Synthetic scenes: a table in front of the robot, one target object of a
-category standing upright at a random yaw and place, 0-3 distractors that do
-not overlap it, and the rig's camera perturbed a little per scene.
+category in its resting pose (standing, or lying flat) at a yaw its category
+chooses and a random place within the arms' reach (a dual-arm target centred
+between the arms), 0-3 distractors that do not overlap it, and the rig's
+camera perturbed a little per scene.
 
 Frames: everything is placed in the robot base frame; an object's pose is
 ``T_base_object`` (its frame: z up, standing on z = 0). The camera pose is
@@ -41,8 +43,11 @@ class SceneConfig:
 
     image_scale: float = 1.0  # 1 = the rig's 1280 x 720; tests use smaller
     distractors: tuple[int, int] = (0, 3)  # inclusive range of the distractor count
-    target_x: tuple[float, float] = (0.55, 0.80)  # base frame
+    target_x: tuple[float, float] = (0.55, 0.80)  # base frame, the target's origin
     target_y_max: float = 0.25  # |y| in the base frame
+    target_y_max_dual: float = 0.10  # |y| for a dual-arm target: centred between the arms
+    reach_x: tuple[float, float] = (0.40, 0.90)  # the task part's centroid must lie in this box (base frame)
+    reach_y_max: float = 0.35
     distractor_x: tuple[float, float] = (0.40, 1.00)
     distractor_y_max: float = 0.45
     clearance: float = 0.02  # between footprint circles
@@ -102,7 +107,7 @@ class Scene:
         items = [(table, TABLE_INSTANCE, np.zeros(len(table.faces), np.int16), [TABLE_COLOUR], MATERIAL_WOOD)]
         for o in self.objects if not only_target else self.objects[:1]:
             s = o.shape_base()
-            items.append((s.mesh, o.instance_id, s.face_part, s.colours, MATERIAL_PLAIN))
+            items.append((s.mesh, o.instance_id, s.face_part, s.face_colours(), MATERIAL_PLAIN))
         return RenderMesh.build(items)
 
 
@@ -188,11 +193,20 @@ def generate_scene(category: str, seed: int, rig: Rig, config: SceneConfig | Non
     best: Scene | None = None
     best_score = -1.0
     r_target = target.shape.footprint_radius()
+    y_max = min(cfg.target_y_max_dual, cfg.target_y_max) if cat.mode == "dual" else cfg.target_y_max
+    part_centres = [target.shape.part_mesh(p).centroid for p in cat.task_parts]
     for attempt in range(1, cfg.layout_attempts + 1):
         xy = np.array([rng.uniform(*cfg.target_x), rng.uniform(-cfg.target_y_max, cfg.target_y_max)])
+        # Rejection keeps the draws of layouts that were already inside (same seed, same scene).
+        while abs(xy[1]) > y_max:
+            xy[1] = rng.uniform(-cfg.target_y_max, cfg.target_y_max)
         yaw = cat.sample_yaw(rng, _view_azimuth(camera, xy))
         T = translation(xy[0], xy[1], table.top_z) @ rot_z(yaw)
         placed = [PlacedObject(TARGET_INSTANCE, "target", target, T)]
+        parts_base = [T[:3, :3] @ c + T[:3, 3] for c in part_centres]
+        reachable = all(
+            cfg.reach_x[0] <= c[0] <= cfg.reach_x[1] and abs(c[1]) <= cfg.reach_y_max for c in parts_base
+        ) and _on_table(table, xy, r_target)
         circles = [(xy, r_target)]
         for i, d in enumerate(distractors):
             r = d.shape.footprint_radius()
@@ -226,9 +240,13 @@ def generate_scene(category: str, seed: int, rig: Rig, config: SceneConfig | Non
             min(vis[p] for p in cat.task_parts),
             min(vis[p + "_pixels"] for p in cat.task_parts) / cfg.min_part_pixels,
         )
+        if not reachable:
+            score = -0.5  # kept only if no attempt puts the part within reach
         if score > best_score:
             best, best_score = scene, score
-        if all(vis[p] >= cfg.min_part_visible and vis[p + "_pixels"] >= cfg.min_part_pixels for p in cat.task_parts):
+        if reachable and all(
+            vis[p] >= cfg.min_part_visible and vis[p + "_pixels"] >= cfg.min_part_pixels for p in cat.task_parts
+        ):
             break
     assert best is not None
     return best

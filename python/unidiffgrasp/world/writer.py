@@ -4,9 +4,9 @@ DIR/
   scene.ply              organized binary PLY, camera frame, m, NaN = no return, rgb
   rgb.png                8-bit colour image
   object_mask.png        255 on the target object
-  part_mask.png          255 on the task's part(s) (dual: both handles)
-  part_mask_left.png     dual only: the part on the robot's left (+y of base)
-  part_mask_right.png    dual only: the part on the robot's right
+  part_mask.png          255 on the task's part(s) (dual: both handles, or the one part to split)
+  part_mask_left.png     dual with two parts only: the part on the robot's left (+y of base)
+  part_mask_right.png    dual with two parts only: the part on the robot's right
   task.json              unidiffgrasp.task v1, paths relative to DIR
   gt/gt.json             unidiffgrasp.scene_gt v1: poses, category, parts, table, camera
   gt/object_KK.ply       each object's mesh in the base frame
@@ -137,7 +137,7 @@ def write_scene(
     for m in part_masks.values():
         union |= m
     _write_png(out / "part_mask.png", _mask(union))
-    if scene.mode == "dual":
+    if scene.mode == "dual" and len(scene.task_parts) == 2:
         left, right = scene.task_parts
         # Left is the robot's left (+y of base): check it on the ground truth.
         shape = scene.target.shape_base()
@@ -148,7 +148,7 @@ def write_scene(
         _write_png(out / "part_mask_left.png", _mask(part_masks[left]))
         _write_png(out / "part_mask_right.png", _mask(part_masks[right]))
         mask_files = ["part_mask_left.png", "part_mask_right.png"]
-    else:
+    else:  # single-arm, or dual-arm on one part (a basin's rim) that the planner splits
         mask_files = ["part_mask.png"]
 
     _write_png(gt_dir / "instance_id.png", np.minimum(clean.instance, 255).astype(np.uint8))

@@ -3,11 +3,14 @@ module defining ``CATEGORY`` (see ``base.Category``) and one line below."""
 
 from __future__ import annotations
 
-from . import mug, pot
+from . import basin, bottle, kettle, keyboard, knife, laptop, mug, pan, pliers, pot, screwdriver
 from .base import Category, ObjectInstance
-from .generic import make_distractor
+from .generic import DISTRACTOR_KINDS, GENERIC_KINDS, make_distractor, make_generic
 
-CATEGORIES: dict[str, Category] = {c.name: c for c in (mug.CATEGORY, pot.CATEGORY)}
+SINGLE_ARM = (bottle, knife, screwdriver, pan, mug, pliers, kettle)
+DUAL_ARM = (basin, keyboard, laptop, pot)
+
+CATEGORIES: dict[str, Category] = {m.CATEGORY.name: m.CATEGORY for m in SINGLE_ARM + DUAL_ARM}
 
 
 def get_category(name: str) -> Category:
@@ -16,4 +19,13 @@ def get_category(name: str) -> Category:
     return CATEGORIES[name]
 
 
-__all__ = ["CATEGORIES", "Category", "ObjectInstance", "get_category", "make_distractor"]
+__all__ = [
+    "CATEGORIES",
+    "DISTRACTOR_KINDS",
+    "GENERIC_KINDS",
+    "Category",
+    "ObjectInstance",
+    "get_category",
+    "make_distractor",
+    "make_generic",
+]

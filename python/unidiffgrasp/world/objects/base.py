@@ -48,3 +48,36 @@ class Category:
 
 def uniform_yaw(rng: np.random.Generator, view_azimuth: float) -> float:
     return float(rng.uniform(-np.pi, np.pi))
+
+
+def toward_robot_yaw(part_azimuth: float, spread_deg: float = 75.0) -> Callable[[np.random.Generator, float], float]:
+    """A ``sample_yaw`` that turns a part lying at ``part_azimuth`` (rad, object frame, e.g. pi for a
+    handle along -x) back towards the robot and camera, give or take ``spread_deg`` degrees."""
+
+    def sample(rng: np.random.Generator, view_azimuth: float) -> float:
+        return float(view_azimuth + np.pi - part_azimuth + np.deg2rad(rng.uniform(-spread_deg, spread_deg)))
+
+    return sample
+
+
+def side_on_yaw(
+    part_azimuth: float, lo_deg: float = 50.0, hi_deg: float = 130.0
+) -> Callable[[np.random.Generator, float], float]:
+    """A ``sample_yaw`` that shows a part at ``part_azimuth`` (rad, object frame) side-on to the camera:
+    ``lo_deg``-``hi_deg`` degrees from the line of sight, either side (a mug's or kettle's handle)."""
+
+    def sample(rng: np.random.Generator, view_azimuth: float) -> float:
+        delta = np.deg2rad(rng.uniform(lo_deg, hi_deg)) * rng.choice([-1.0, 1.0])
+        return float(view_azimuth + delta - part_azimuth)
+
+    return sample
+
+
+def facing_robot_yaw(max_deg: float) -> Callable[[np.random.Generator, float], float]:
+    """A ``sample_yaw`` within +-``max_deg`` of the base axes: a dual-arm object's +y side stays on the
+    robot's left and its -x side towards the robot."""
+
+    def sample(rng: np.random.Generator, view_azimuth: float) -> float:
+        return float(np.deg2rad(rng.uniform(-max_deg, max_deg)))
+
+    return sample

@@ -3,7 +3,8 @@
 outer wall. Object frame: z up, bottom centre at the origin, handle towards +x.
 
 Sizes (m): height 0.08-0.11, top diameter 0.07-0.09, wall 0.003-0.005,
-handle section 0.008-0.012 thick in its plane.
+handle section 0.008-0.012 thick in its plane and 0.017-0.022 deep across
+it (what a gripper's pads close on: they open 0.016-0.0577).
 """
 
 from __future__ import annotations
@@ -84,7 +85,8 @@ def draw_params(rng: np.random.Generator) -> dict:
     p["handle_style"] = str(rng.choice(["round", "d", "ear"]))
     thick = rng.uniform(0.008, 0.012)
     p["handle_thickness"] = thick  # m, in the handle's plane
-    p["handle_depth"] = min(thick * rng.uniform(1.0, 1.4), 0.014)  # m, out of the plane
+    # m, out of the plane: what the pads close on (at least 0.016 apart), so 0.017-0.022.
+    p["handle_depth"] = rng.uniform(0.017, 0.022)
     top = H * rng.uniform(0.74, 0.88)
     span = rng.uniform(0.045, 0.07) if p["handle_style"] != "ear" else rng.uniform(0.04, 0.06)
     bottom = max(top - span, H * 0.15)

@@ -5,7 +5,8 @@ swept in a (nearly) horizontal plane, its ends entering the wall radially.
 Object frame: z up, bottom centre at the origin.
 
 Sizes (m): body 0.20-0.32 across, 0.10-0.16 tall, wall 0.003-0.0045; handle
-section 0.015-0.03 thick; a clear gap of at least 0.027 between the handle's
+section 0.017-0.03 thick (horizontal) and 0.017-0.03 deep (vertical), within
+the pads' gap (0.016-0.0577); a clear gap of at least 0.027 between the handle's
 inner side and the wall, and a loop opening of at least 0.05 along the wall,
 so a gripper pad (0.042 x 0.0065) fits between handle and body.
 """
@@ -70,9 +71,9 @@ def draw_params(rng: np.random.Generator) -> dict:
     }
     style = str(rng.choice(["loop", "bar"]))
     p["handle_style"] = style
-    thick = rng.uniform(0.015, 0.03)
+    thick = rng.uniform(0.017, 0.03)  # the pads close to 0.016 at the least
     p["handle_thickness"] = thick  # m, horizontal, in the handle's plane
-    p["handle_depth"] = thick * rng.uniform(0.75, 1.0)  # m, vertical
+    p["handle_depth"] = max(0.017, thick * rng.uniform(0.75, 1.0))  # m, vertical
     gap = rng.uniform(0.027, 0.04)  # clear gap between handle and wall
     p["handle_gap"] = gap
     p["handle_reach"] = gap + thick / 2
