@@ -3,6 +3,8 @@
 unidiffgrasp scene --category mug --seed 3 --out DIR    render a synthetic scene with ground truth
 unidiffgrasp task "I'm thirsty" --scene DIR --out T     instruction -> task.json (offline reasoner or a VLM)
 unidiffgrasp run "I'd like to stew some soup" --scene DIR   task, then the grasp binary, then a summary
+unidiffgrasp dataset --out DIR [--objects 2000]            training data: objects, partial views, labelled grasps
+unidiffgrasp sheet --out docs/images/categories.png       contact sheet of the object categories
 """
 
 from __future__ import annotations
@@ -79,8 +81,12 @@ def build_parser() -> argparse.ArgumentParser:
     sc.set_defaults(func=_cmd_scene)
 
     from .reasoning.frontend import register as register_reasoning
+    from .world.dataset import register as register_dataset
+    from .world.sheet import register as register_sheet
 
     register_reasoning(sub)
+    register_dataset(sub)
+    register_sheet(sub)
     return ap
 
 

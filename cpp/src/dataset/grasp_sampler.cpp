@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 
 namespace unidiff {
 
@@ -37,7 +38,16 @@ std::vector<SampledGrasp> sampleAntipodal(const GripperModel& gripper, const Sur
                                           const SamplerConfig& cfg, std::mt19937_64& rng) {
   std::vector<SampledGrasp> out;
   if (surface.size() == 0 || n <= 0) return out;
-  std::uniform_int_distribution<std::size_t> pick(0, surface.size() - 1);
+  // Stratified by part: a small part (a mug's handle) gets as many seeds as a large one.
+  std::map<int, std::vector<std::size_t>> by_part;
+  for (std::size_t i = 0; i < surface.size(); ++i) by_part[surface.label(i)].push_back(i);
+  std::vector<const std::vector<std::size_t>*> parts;
+  for (const auto& [label, members] : by_part) parts.push_back(&members);
+  std::uniform_int_distribution<std::size_t> pick_part(0, parts.size() - 1);
+  auto pick = [&](std::mt19937_64& g) {
+    const std::vector<std::size_t>& members = *parts[pick_part(g)];
+    return members[std::uniform_int_distribution<std::size_t>(0, members.size() - 1)(g)];
+  };
   std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
   std::uniform_real_distribution<double> depth(-cfg.depth_jitter_front, cfg.depth_jitter_back);
   const double w_max = gripper.widthMax();
@@ -61,10 +71,14 @@ std::vector<SampledGrasp> sampleAntipodal(const GripperModel& gripper, const Sur
     if (!std::isfinite(best_t)) continue;
     const Eigen::Vector3d centre = p - n_out * (best_t / 2);
     const Eigen::Vector3d u = n_out.unitOrthogonal(), v = n_out.cross(u);
-    const double a = angle(rng);
-    const Eigen::Vector3d z_axis = std::cos(a) * u + std::sin(a) * v;
-    // Depth: shift the gripper along its approach so that contacts move along the pads.
-    out.push_back({graspAt(gripper, centre + depth(rng) * z_axis, n_out, z_axis), GraspKind::Antipodal});
+    // Several approaches about the contact axis of each pair (evenly spread from a random start).
+    const double a0 = angle(rng);
+    for (int k = 0; k < cfg.approaches_per_pair && static_cast<int>(out.size()) < n; ++k) {
+      const double a = a0 + 2.0 * M_PI * k / cfg.approaches_per_pair;
+      const Eigen::Vector3d z_axis = std::cos(a) * u + std::sin(a) * v;
+      // Depth: shift the gripper along its approach so that contacts move along the pads.
+      out.push_back({graspAt(gripper, centre + depth(rng) * z_axis, n_out, z_axis), GraspKind::Antipodal});
+    }
   }
   return out;
 }

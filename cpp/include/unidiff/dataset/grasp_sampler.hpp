@@ -19,14 +19,16 @@ struct SampledGrasp {
 struct SamplerConfig {
   double depth_jitter_back = 0.015;   ///< m; contacts may sit this far towards the palm from the pad centre
   double depth_jitter_front = 0.012;  ///< m; ... or this far towards the fingertips (beyond: off the pads)
+  int approaches_per_pair = 4;        ///< approach directions tried about each antipodal pair's axis
   double near_surface_sigma = 0.02;   ///< m; offset of near-surface grasp centres from a surface point
   double perturb_translation = 0.004; ///< m; std-dev of hard-negative perturbations
   double perturb_rotation = 0.08;     ///< rad; std-dev of hard-negative perturbations
 };
 
-/// Antipodal sampling: a surface point, the first opposite surface point along
-/// its inward normal within the gripper's range, the closing axis through
-/// both, a random approach about that axis, and a random depth.
+/// Antipodal sampling: a surface point (parts drawn uniformly, then a point of
+/// the part), the first opposite surface point along its inward normal within
+/// the gripper's range, the closing axis through both, several approaches
+/// about that axis, and a random depth each.
 std::vector<SampledGrasp> sampleAntipodal(const GripperModel& gripper, const SurfacePoints& surface, int n,
                                           const SamplerConfig& cfg, std::mt19937_64& rng);
 
