@@ -233,6 +233,12 @@ def translation(x: float, y: float, z: float) -> np.ndarray:
     return T
 
 
+def centre_footprint(shape: "PartMesh") -> "PartMesh":
+    """``shape`` moved in x and y so that its bounding box is centred on the z axis (z unchanged)."""
+    lo, hi = shape.mesh.bounds
+    return shape.transformed(translation(-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, 0.0))
+
+
 def min_curvature_radius(path: np.ndarray) -> float:
     """Smallest radius (m) of the circles through consecutive point triples of a polyline.
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mesh import combine, loft, resting_transform, superellipse, translation
+from ..mesh import centre_footprint, combine, loft, resting_transform, superellipse
 from .base import Category, ObjectInstance, toward_robot_yaw
 
 STEEL = [196, 200, 206]
@@ -172,10 +172,7 @@ def build(p: dict) -> ObjectInstance:
     named += [("handle", r, STEEL) for r in rivets(p)]
     shape = combine(named, colours=[STEEL, p["handle_colour"]])
     # Settle on the table (steel is about 6 times as dense as the handle), then centre the footprint.
-    T = resting_transform(shape.parts, p["part_density"])
-    shape = shape.transformed(T)
-    lo, hi = shape.mesh.bounds
-    shape = shape.transformed(translation(-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, 0.0))
+    shape = centre_footprint(shape.transformed(resting_transform(shape.parts, p["part_density"])))
     return ObjectInstance("knife", shape, p)
 
 

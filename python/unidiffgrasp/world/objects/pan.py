@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mesh import arc, combine, loft, revolve, superellipse, translation
+from ..mesh import arc, centre_footprint, combine, loft, revolve, superellipse
 from .base import Category, ObjectInstance, toward_robot_yaw
 
 PAN_COLOURS = np.array(
@@ -144,8 +144,7 @@ def build(p: dict) -> ObjectInstance:
     pan = revolve(body_profile(p), segments=96)
     handle = loft(handle_rings(p))
     shape = combine([("pan", pan), ("handle", handle)], colours=[p["pan_colour"], p["handle_colour"]])
-    lo, hi = shape.mesh.bounds
-    shape = shape.transformed(translation(-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, 0.0))
+    shape = centre_footprint(shape)
     return ObjectInstance("pan", shape, p)
 
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mesh import combine, loft, resting_transform, superellipse, translation
+from ..mesh import centre_footprint, combine, loft, resting_transform, superellipse
 from .base import Category, ObjectInstance, toward_robot_yaw
 
 STEEL = [150, 154, 160]
@@ -127,10 +127,7 @@ def build(p: dict) -> ObjectInstance:
         steel, grip = arms(p, side)
         named += [("handles", steel, STEEL), ("handles", grip, p["grip_colour"])]
     shape = combine(named, colours=[STEEL, p["grip_colour"]])
-    T = resting_transform(shape.parts, p["part_density"])
-    shape = shape.transformed(T)
-    lo, hi = shape.mesh.bounds
-    shape = shape.transformed(translation(-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, 0.0))
+    shape = centre_footprint(shape.transformed(resting_transform(shape.parts, p["part_density"])))
     return ObjectInstance("pliers", shape, p)
 
 

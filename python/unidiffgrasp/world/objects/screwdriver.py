@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mesh import combine, loft, resting_transform, translation
+from ..mesh import centre_footprint, combine, loft, resting_transform
 from .base import Category, ObjectInstance, toward_robot_yaw
 
 STEEL = [190, 194, 200]
@@ -105,10 +105,7 @@ def build(p: dict) -> ObjectInstance:
         rings = rings * np.array([1.0, 1.012, 1.012]) + np.array([-0.0004, 0.0, 0.0])
         named.append(("handle", loft(rings), [35, 35, 38]))
     shape = combine(named, colours=[STEEL, hc])
-    T = resting_transform(shape.parts, p["part_density"])
-    shape = shape.transformed(T)
-    lo, hi = shape.mesh.bounds
-    shape = shape.transformed(translation(-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, 0.0))
+    shape = centre_footprint(shape.transformed(resting_transform(shape.parts, p["part_density"])))
     return ObjectInstance("screwdriver", shape, p)
 
 
