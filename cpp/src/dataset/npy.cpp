@@ -3,7 +3,6 @@
 #include <cstring>
 #include <fstream>
 #include <numeric>
-#include <regex>
 #include <sstream>
 
 #include "unidiff/common/error.hpp"
@@ -28,20 +27,37 @@ NpyHeader readHeader(std::ifstream& in, const std::string& name) {
   header_len = static_cast<std::uint32_t>(b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<std::uint32_t>(b[3]) << 24));
   std::string header(header_len, '\0');
   if (!in.read(header.data(), header_len)) throw InputError(name, "truncated .npy header");
-  std::smatch m;
-  if (!std::regex_search(header, m, std::regex("'descr':\\s*'([<|])([iuf])([1248])'"))) {
+  // The header is a Python dict literal: {'descr': '<f4', 'fortran_order': False, 'shape': (3, 4), }
+  auto value_after = [&](const std::string& key) -> std::size_t {
+    const std::size_t k = header.find("'" + key + "'");
+    if (k == std::string::npos) throw InputError(name, "no '" + key + "' in the .npy header");
+    return header.find(':', k) + 1;
+  };
+  const std::size_t d = header.find('\'', value_after("descr"));
+  const std::size_t d_end = header.find('\'', d + 1);
+  const std::string descr = d == std::string::npos || d_end == std::string::npos ? "" : header.substr(d + 1, d_end - d - 1);
+  NpyHeader h;
+  if (descr.size() != 3 || (descr[0] != '<' && descr[0] != '|') || std::string("iuf").find(descr[1]) == std::string::npos ||
+      std::string("1248").find(descr[2]) == std::string::npos) {
     throw InputError(name, "expected a little-endian numeric array, header " + header);
   }
-  if (std::regex_search(header, std::regex("'fortran_order':\\s*True"))) throw InputError(name, "Fortran order not supported");
-  NpyHeader h;
-  h.kind = m[2].str()[0];
-  h.bytes = std::stoi(m[3]);
-  std::smatch s;
-  if (!std::regex_search(header, s, std::regex("'shape':\\s*\\(([0-9, ]*)\\)"))) throw InputError(name, "no shape in the .npy header");
-  std::stringstream dims(s[1].str());
-  std::string d;
-  while (std::getline(dims, d, ',')) {
-    if (d.find_first_not_of(' ') != std::string::npos) h.shape.push_back(std::stoull(d));
+  h.kind = descr[1];
+  h.bytes = descr[2] - '0';
+  if (header.compare(header.find_first_not_of(' ', value_after("fortran_order")), 4, "True") == 0) {
+    throw InputError(name, "Fortran order not supported");
+  }
+  const std::size_t open = header.find('(', value_after("shape"));
+  const std::size_t close = header.find(')', open);
+  if (open == std::string::npos || close == std::string::npos) throw InputError(name, "no shape in the .npy header");
+  std::stringstream dims(header.substr(open + 1, close - open - 1));
+  std::string dim;
+  while (std::getline(dims, dim, ',')) {
+    if (dim.find_first_not_of(' ') == std::string::npos) continue;
+    try {
+      h.shape.push_back(std::stoull(dim));
+    } catch (const std::exception&) {
+      throw InputError(name, "bad shape in the .npy header: " + header);
+    }
   }
   return h;
 }
