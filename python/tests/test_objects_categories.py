@@ -18,19 +18,7 @@ SEEDS = range(20)
 EPS = 1e-6
 GAP_MIN, GAP_MAX = 0.016, 0.0577  # pad gap of the default gripper (models/baxter/gripper.json)
 
-PARTS = {
-    "bottle": ["body", "neck", "cap"],
-    "knife": ["blade", "handle"],
-    "screwdriver": ["shaft", "handle"],
-    "pan": ["pan", "handle"],
-    "mug": ["body", "handle"],
-    "pliers": ["jaws", "handles"],
-    "kettle": ["body", "handle", "spout"],
-    "basin": ["body", "rim"],
-    "keyboard": ["body"],
-    "laptop": ["base", "lid"],
-    "pot": ["body", "handle_left", "handle_right"],
-}
+from paper_spec import PARTS  # noqa: E402
 TASKS = {  # (mode, task parts)
     "bottle": ("single", ("neck",)),
     "knife": ("single", ("handle",)),

@@ -11,20 +11,7 @@ from unidiffgrasp.reasoning.knowledge import canonical_category
 from unidiffgrasp.reasoning.offline import OfflineReasoner, read_cues
 from unidiffgrasp.world.objects import CATEGORIES as WORLD_CATEGORIES
 
-# The paper's categories and part names, as the scene generator names them.
-PARTS = {
-    "bottle": ["body", "neck", "cap"],
-    "knife": ["blade", "handle"],
-    "screwdriver": ["shaft", "handle"],
-    "pan": ["pan", "handle"],
-    "mug": ["body", "handle"],
-    "pliers": ["jaws", "handles"],
-    "kettle": ["body", "handle", "spout"],
-    "basin": ["body", "rim"],
-    "keyboard": ["body"],
-    "laptop": ["base", "lid"],
-    "pot": ["body", "handle_left", "handle_right"],
-}
+from paper_spec import PARTS  # noqa: E402
 DUAL = {"basin", "keyboard", "laptop", "pot"}
 
 
