@@ -50,16 +50,16 @@ class FakeVLM:
     def __init__(self):
         self.script = []
         self.requests = []
-        fake = self
+        scripted = self
 
         class Handler(BaseHTTPRequestHandler):
             def do_POST(self):
                 n = int(self.headers.get("Content-Length", 0))
                 body = json.loads(self.rfile.read(n) or b"{}")
-                fake.requests.append(
+                scripted.requests.append(
                     {"path": self.path, "headers": {k.lower(): v for k, v in self.headers.items()}, "body": body}
                 )
-                status, doc, delay = fake.script.pop(0) if fake.script else (500, api_error("script ran out"), 0)
+                status, doc, delay = scripted.script.pop(0) if scripted.script else (500, api_error("script ran out"), 0)
                 if delay:
                     time.sleep(delay)
                 data = json.dumps(doc).encode()

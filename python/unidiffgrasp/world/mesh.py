@@ -92,6 +92,22 @@ def combine(
     return PartMesh(mesh, face_part, names, parts, cols, face_colour)
 
 
+def _capped_tube_faces(n: int, k: int) -> np.ndarray:
+    """Faces of a closed tube over ``n`` rings of ``k`` vertices (ring-major), capped by fans to the two
+    vertices that follow them (index n*k: centre of the first ring, n*k + 1: of the last)."""
+    j = np.arange(k)
+    jn = (j + 1) % k
+    faces = []
+    for i in range(n - 1):
+        a, b = i * k, (i + 1) * k
+        faces.append(np.stack([a + j, b + j, b + jn], axis=1))
+        faces.append(np.stack([a + j, b + jn, a + jn], axis=1))
+    faces.append(np.stack([np.full(k, n * k), j, jn], axis=1))
+    last = (n - 1) * k
+    faces.append(np.stack([np.full(k, n * k + 1), last + jn, last + j], axis=1))
+    return np.vstack(faces).astype(np.int64)
+
+
 def _orient_outward(vertices: np.ndarray, faces: np.ndarray) -> trimesh.Trimesh:
     mesh = trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
     if mesh.volume < 0:
@@ -192,18 +208,7 @@ def sweep_tube(
         + hd * np.sin(th)[None, :, None] * B[:, None, :]
     ).reshape(-1, 3)
     v = np.vstack([ring, P[0], P[-1]])
-    c0, c1 = len(ring), len(ring) + 1
-    j = np.arange(sides)
-    jn = (j + 1) % sides
-    faces = []
-    for i in range(n - 1):
-        a, b2 = i * sides, (i + 1) * sides
-        faces.append(np.stack([a + j, b2 + j, b2 + jn], axis=1))
-        faces.append(np.stack([a + j, b2 + jn, a + jn], axis=1))
-    faces.append(np.stack([np.full(sides, c0), j, jn], axis=1))
-    last = (n - 1) * sides
-    faces.append(np.stack([np.full(sides, c1), last + jn, last + j], axis=1))
-    return _orient_outward(v, np.vstack(faces).astype(np.int64))
+    return _orient_outward(v, _capped_tube_faces(n, sides))
 
 
 def resample_polyline(path: np.ndarray, n: int) -> np.ndarray:
@@ -281,18 +286,7 @@ def loft(rings: np.ndarray) -> trimesh.Trimesh:
         raise ValueError("rings must be (N>=2, K>=3, 3)")
     n, k = R.shape[:2]
     v = np.vstack([R.reshape(-1, 3), R[0].mean(axis=0), R[-1].mean(axis=0)])
-    c0, c1 = n * k, n * k + 1
-    j = np.arange(k)
-    jn = (j + 1) % k
-    faces = []
-    for i in range(n - 1):
-        a, b = i * k, (i + 1) * k
-        faces.append(np.stack([a + j, b + j, b + jn], axis=1))
-        faces.append(np.stack([a + j, b + jn, a + jn], axis=1))
-    faces.append(np.stack([np.full(k, c0), j, jn], axis=1))
-    last = (n - 1) * k
-    faces.append(np.stack([np.full(k, c1), last + jn, last + j], axis=1))
-    return _orient_outward(v, np.vstack(faces).astype(np.int64))
+    return _orient_outward(v, _capped_tube_faces(n, k))
 
 
 def revolve_loop(profile_rz: np.ndarray, segments: int = 64) -> trimesh.Trimesh:
