@@ -28,6 +28,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Qhull REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # Bullet's extras are plain libraries beside the core ones, not in BULLET_LIBRARIES.
 find_library(BULLET_HACD_LIBRARY HACD REQUIRED)
@@ -66,7 +67,7 @@ target_link_libraries(unidiff PUBLIC
   Eigen3::Eigen fcl ${PCL_LIBRARIES} ${OpenCV_LIBS}
   ${BULLET_LIBRARIES} ${BULLET_HACD_LIBRARY} ${BULLET_CONVEXDECOMPOSITION_LIBRARY}
   ${urdfdom_LIBRARIES} ${orocos_kdl_LIBRARIES} NLopt::nlopt_cxx
-  nlohmann_json::nlohmann_json CLI11::CLI11 Qhull::qhull_r Threads::Threads)
+  nlohmann_json::nlohmann_json CLI11::CLI11 Qhull::qhull_r Threads::Threads OpenMP::OpenMP_CXX)
 set_target_properties(unidiff PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- thin programs ----------------------------------------------------------

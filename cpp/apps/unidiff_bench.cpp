@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "unidiff/app/cli_program.hpp"
+#include "unidiff/bench/energy_benchmark.hpp"
 #include "unidiff/bench/grounding_benchmark.hpp"
 #include "unidiff/bench/ik_benchmark.hpp"
 
@@ -23,8 +24,31 @@ int main(int argc, char** argv) {
   grounding->add_option("--task", task, "task.json of the scene to ground")->capture_default_str();
   grounding->add_option("--runs", runs, "repetitions")->capture_default_str()->check(CLI::PositiveNumber);
 
+  unidiff::EnergyBenchmarkOptions eb;
+  auto* energy = app.add_subcommand("energy", "energy + pose gradient throughput of the C++ runtime (JSON line); "
+                                              "python -m energy_export.bench runs it beside torch");
+  energy->add_option("--weights", eb.weights, "weights file (default: models/energy/energy.bin)");
+  energy->add_option("--cloud", eb.cloud, "cloud .npy (N x 3, normalised units)")->required();
+  energy->add_option("--poses", eb.poses, "poses .npy (B x 4 x 4, normalised units)")->required();
+  energy->add_option("--k", eb.k, "noise level")->capture_default_str();
+  energy->add_option("--threads", eb.threads, "threads")->capture_default_str()->check(CLI::PositiveNumber);
+  energy->add_option("--repeats", eb.repeats, "timed repetitions")->capture_default_str()->check(CLI::PositiveNumber);
+
+  unidiff::SampleToolOptions so;
+  auto* sample = app.add_subcommand("sample", "Langevin grasp sampling on clouds from .npy files (quality evaluation)");
+  sample->add_option("--weights", so.weights, "weights file (default: models/energy/energy.bin)");
+  sample->add_option("--cloud", so.cloud, "object cloud P .npy (N x 3, metres)")->required();
+  sample->add_option("--part", so.part, "part cloud Pt .npy (metres): part-guided sampling");
+  sample->add_option("--out", so.out, "grasps .npy (N x 4 x 4, metres)")->required();
+  sample->add_option("--samples", so.langevin.samples, "samples")->capture_default_str()->check(CLI::PositiveNumber);
+  sample->add_option("--annealed-steps", so.langevin.annealed_steps, "annealed steps")->capture_default_str();
+  sample->add_option("--refine-steps", so.langevin.refine_steps, "noise-free steps")->capture_default_str();
+  sample->add_option("--seed", so.seed, "seed")->capture_default_str();
+
   return unidiff::runCliProgram("unidiff_bench", app, argc, argv, [&] {
     if (ik->parsed()) return unidiff::runIkBenchmark(ik_n, ik_seed, std::cout);
+    if (energy->parsed()) return unidiff::runEnergyBenchmark(eb, std::cout);
+    if (sample->parsed()) return unidiff::runSampleTool(so, std::cout);
     return unidiff::runGroundingBenchmark(task, runs, std::cout);
   });
 }

@@ -5,6 +5,8 @@ unidiffgrasp task "I'm thirsty" --scene DIR --out T     instruction -> task.json
 unidiffgrasp run "I'd like to stew some soup" --scene DIR   task, then the grasp binary, then a summary
 unidiffgrasp dataset --out DIR [--objects 2000]            training data: objects, partial views, labelled grasps
 unidiffgrasp sheet --out docs/images/categories.png       contact sheet of the object categories
+unidiffgrasp train --data DIR --out CKPT [--preset tiny]   train the grasp energy (progress, validation, checkpoints)
+unidiffgrasp export --checkpoint CKPT --out W             weights file for the C++ runtime (+ parity fixture)
 """
 
 from __future__ import annotations
@@ -80,6 +82,9 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--rig", default=None, help="rig description (default: models/baxter/rig.json)")
     sc.set_defaults(func=_cmd_scene)
 
+    from energy_export.export import register as register_export
+    from energy_export.train import register as register_train
+
     from .reasoning.frontend import register as register_reasoning
     from .world.dataset import register as register_dataset
     from .world.sheet import register as register_sheet
@@ -87,6 +92,8 @@ def build_parser() -> argparse.ArgumentParser:
     register_reasoning(sub)
     register_dataset(sub)
     register_sheet(sub)
+    register_train(sub)
+    register_export(sub)
     return ap
 
 

@@ -1,0 +1,41 @@
+#pragma once
+// Annealed Langevin dynamics on SE(3) over the grasp energy: random initial
+// poses around the target cloud, `annealed_steps` steps with the noise level k
+// falling from 1 to 0, then `refine_steps` noise-free steps at k = 0; every
+// update phi = -(c/2) dE/dphi + sqrt(c) * noise * z is applied as
+// t <- t + dt, R <- exp(dw) R. Unconstrained: the energy on P. Part-guided:
+// each sample follows the gradient of the larger of E(H,k,P) and E(H,k,Pt).
+// Batched over all samples at once (the energy splits them over the cores);
+// the random draws are serial, so a seed gives the same samples on any
+// thread count.
+#include <cstdint>
+#include <vector>
+
+#include "unidiff/energy/grasp_energy.hpp"
+
+namespace unidiff {
+
+struct LangevinConfig {
+  int samples = 128;          ///< N poses sampled together
+  int annealed_steps = 40;    ///< T steps with k from 1 down to 0
+  int refine_steps = 20;      ///< noise-free steps at k = 0
+  float step = 0.5f;          ///< c = step * sigma(k)^2 in the annealed phase
+  float refine_step = 0.5f;   ///< c = refine_step * sigma(0)^2 in the refinement
+  float noise = 0.5f;         ///< scale of the injected noise (CGDF: 0.5)
+  float init_spread = 0.3f;   ///< std of the initial grasp-centre offset from a cloud point (normalised units)
+  float max_translation = 0.3f;  ///< clip of one translation step (normalised units)
+  float max_rotation = 0.5f;     ///< clip of one rotation step (rad)
+};
+
+struct LangevinSamples {
+  std::vector<GraspPose> poses;        ///< normalised frame
+  std::vector<float> energy_object;    ///< E(H, 0, P)
+  std::vector<float> energy_part;      ///< E(H, 0, Pt) (part-guided only)
+  long evaluations = 0;                ///< energy+gradient evaluations of single poses
+};
+
+/// Samples cfg.samples grasps. `part` null: unconstrained on `object`; else part-guided.
+LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& object, const EnergyCloud* part,
+                               const LangevinConfig& cfg, std::uint64_t seed);
+
+}  // namespace unidiff

@@ -1,0 +1,83 @@
+#include "unidiff/diffusion/langevin.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+namespace unidiff {
+
+namespace {
+
+Eigen::Matrix3f randomRotation(std::mt19937_64& rng) {
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  Eigen::Quaternionf q(n(rng), n(rng), n(rng), n(rng));  // uniform on SO(3) once normalised
+  q.normalize();
+  return q.toRotationMatrix();
+}
+
+void clip(PoseTangent& phi, float max_t, float max_w) {
+  const float nt = phi.head<3>().norm(), nw = phi.tail<3>().norm();
+  if (nt > max_t) phi.head<3>() *= max_t / nt;
+  if (nw > max_w) phi.tail<3>() *= max_w / nw;
+}
+
+}  // namespace
+
+LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& object, const EnergyCloud* part,
+                               const LangevinConfig& cfg, std::uint64_t seed) {
+  if (cfg.samples <= 0 || cfg.annealed_steps < 0 || cfg.refine_steps < 0) {
+    throw std::invalid_argument("sampleLangevin: samples must be positive and step counts non-negative");
+  }
+  const EnergyCloud& target = part ? *part : object;
+  if (target.size() == 0) throw std::invalid_argument("sampleLangevin: empty target cloud");
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  std::uniform_int_distribution<long> pick(0, target.size() - 1);
+  const EnergyModelInfo& info = energy.info();
+  const Eigen::Vector3f centre_in_grasp = energy.weights().grasp_centre;
+
+  LangevinSamples out;
+  const std::size_t n = static_cast<std::size_t>(cfg.samples);
+  out.poses.resize(n);
+  for (GraspPose& H : out.poses) {
+    H.R = randomRotation(rng);
+    const Eigen::Vector3f offset(normal(rng), normal(rng), normal(rng));
+    H.t = target.points().col(pick(rng)) + cfg.init_spread * offset - H.R * centre_in_grasp;
+  }
+
+  std::vector<float> e_obj, e_part;
+  std::vector<PoseTangent> g_obj, g_part;
+  auto step = [&](float k, float c, float noise) {
+    energy.evaluate(object, out.poses, k, e_obj, &g_obj);
+    out.evaluations += cfg.samples;
+    if (part) {
+      energy.evaluate(*part, out.poses, k, e_part, &g_part);
+      out.evaluations += cfg.samples;
+    }
+    const float sq = std::sqrt(c) * noise;
+    for (std::size_t i = 0; i < n; ++i) {
+      const PoseTangent& g = (part && e_part[i] > e_obj[i]) ? g_part[i] : g_obj[i];
+      PoseTangent phi = -0.5f * c * g;
+      if (sq > 0.0f)
+        for (int a = 0; a < 6; ++a) phi[a] += sq * normal(rng);
+      clip(phi, cfg.max_translation, cfg.max_rotation);
+      out.poses[i] = applyTangent(out.poses[i], phi);
+    }
+  };
+  for (int s = 0; s < cfg.annealed_steps; ++s) {
+    const float k = cfg.annealed_steps > 1 ? 1.0f - static_cast<float>(s) / static_cast<float>(cfg.annealed_steps - 1) : 0.0f;
+    const float sigma = info.sigma(k);
+    step(k, cfg.step * sigma * sigma, cfg.noise);
+  }
+  const float s0 = info.sigma(0.0f);
+  for (int s = 0; s < cfg.refine_steps; ++s) step(0.0f, cfg.refine_step * s0 * s0, 0.0f);
+
+  energy.evaluate(object, out.poses, 0.0f, out.energy_object, nullptr);
+  if (part) energy.evaluate(*part, out.poses, 0.0f, out.energy_part, nullptr);
+  return out;
+}
+
+}  // namespace unidiff

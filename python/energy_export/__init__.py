@@ -1,0 +1,1 @@
+"""The grasp energy model: torch definition, training, export to the C++ runtime's weights file, evaluation."""

@@ -1,0 +1,137 @@
+"""Quality of an exported energy on procedural objects it never saw.
+
+For every object of a held-out dataset (``unidiffgrasp dataset --seed 7``:
+instances drawn from other seeds than the training data) and its first
+``--views`` partial views:
+
+* ranking: ROC-AUC of E(H, 0, P) separating the labelled positives from the
+  labelled negatives the view supports (P is the view's cloud, prepared as
+  at run time), per category;
+* sampling: plain unconstrained Langevin sampling with the C++ runtime
+  (``unidiff_bench sample``), the samples labelled by the C++ labeller
+  (``unidiff_label --grasps-in``: FCL collision against the mesh, pad
+  contacts, Ferrari-Canny force closure); the share that is collision-free
+  and in force closure, over all samples and over the lower-energy half.
+
+    python -m energy_export.evaluate --data /tmp/ds_test [--weights W] [--samples 64] [--json OUT]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from .bench import DEFAULT_WEIGHTS, bench_exe
+from .data import load_object, make_example, object_folders
+from .export import read_weights
+from .model import SCALE_M
+from .train import auc, energies_at_k0
+
+PAPER = "paper/CGDF: no per-category AUC published; CGDF keeps samples below an empirical energy threshold"
+
+
+def label_exe() -> Path:
+    return Path(os.environ.get("UNIDIFF_LABEL_EXE", bench_exe().parent / "unidiff_label"))
+
+
+def sample_and_label(folder: Path, points_m: np.ndarray, samples: int, seed: int, weights: Path, tmp: Path) -> dict:
+    np.save(tmp / "cloud.npy", points_m.astype(np.float32))
+    subprocess.run([str(bench_exe()), "sample", "--weights", str(weights), "--cloud", str(tmp / "cloud.npy"),
+                    "--out", str(tmp / "grasps.npy"), "--samples", str(samples), "--seed", str(seed)],
+                   check=True, capture_output=True, text=True)
+    out = tmp / "labels"
+    subprocess.run([str(label_exe()), "--mesh", str(folder / "mesh.ply"), "--parts", str(folder / "parts.npy"),
+                    "--out", str(out), "--grasps-in", str(tmp / "grasps.npy")], check=True, capture_output=True,
+                   text=True)
+    cols = {c: i for i, c in enumerate(json.loads((out / "labels.json").read_text())["columns"])}
+    lab = np.load(out / "labels.npy")
+    energy = np.load(str(tmp / "grasps.npy") + ".energy.npy")
+    good = (lab[:, cols["collision_free"]] > 0.5) & (lab[:, cols["force_closure"]] > 0.5)
+    best_half = np.argsort(energy)[: max(1, len(energy) // 2)]
+    return {"good": int(good.sum()), "n": len(good), "good_best_half": int(good[best_half].sum()),
+            "n_best_half": len(best_half), "collision_free": int((lab[:, cols["collision_free"]] > 0.5).sum())}
+
+
+def evaluate(data: Path, weights: Path, samples: int, views: int, log) -> dict:
+    model = read_weights(weights)
+    centre_m = model.grasp_centre.numpy() * SCALE_M
+    folders = object_folders(data)
+    if not folders:
+        raise FileNotFoundError(f"no labelled objects under {data}")
+    scores = defaultdict(lambda: ([], []))
+    sampling = defaultdict(lambda: defaultdict(int))
+    t0 = time.monotonic()
+    with tempfile.TemporaryDirectory() as tmp_:
+        tmp = Path(tmp_)
+        for i, folder in enumerate(folders):
+            obj = load_object(folder)
+            for v in range(min(views, len(obj.views))):
+                ex = make_example(obj, v, model.cfg, centre_m, None)
+                if ex is None:
+                    continue
+                e = energies_at_k0(model, ex)
+                scores[obj.category][0].append(e[ex.positive & ex.supported])
+                scores[obj.category][1].append(e[~ex.positive & ex.supported])
+                s = sample_and_label(folder, obj.views[v][0], samples, 1000 * i + v, weights, tmp)
+                for key, val in s.items():
+                    sampling[obj.category][key] += val
+            if (i + 1) % 10 == 0 or i + 1 == len(folders):
+                el = time.monotonic() - t0
+                log(f"{i + 1}/{len(folders)} objects ({el:.0f} s, eta {el / (i + 1) * (len(folders) - i - 1):.0f} s)")
+    report = {}
+    all_pos, all_neg = [], []
+    for cat in sorted(scores):
+        pos, neg = np.concatenate(scores[cat][0]), np.concatenate(scores[cat][1])
+        all_pos.append(pos)
+        all_neg.append(neg)
+        s = sampling[cat]
+        report[cat] = {"auc": auc(neg, pos), "positives": len(pos), "negatives": len(neg),
+                       "langevin_good": s["good"] / max(1, s["n"]),
+                       "langevin_good_best_half": s["good_best_half"] / max(1, s["n_best_half"]),
+                       "langevin_collision_free": s["collision_free"] / max(1, s["n"]), "samples": s["n"]}
+    tot = {k: sum(sampling[c][k] for c in sampling) for k in ("good", "n", "good_best_half", "n_best_half")}
+    report["all"] = {"auc": auc(np.concatenate(all_neg), np.concatenate(all_pos)),
+                     "positives": int(sum(len(p) for p in all_pos)), "negatives": int(sum(len(n) for n in all_neg)),
+                     "langevin_good": tot["good"] / max(1, tot["n"]),
+                     "langevin_good_best_half": tot["good_best_half"] / max(1, tot["n_best_half"]),
+                     "langevin_collision_free": sum(sampling[c]["collision_free"] for c in sampling) / max(1, tot["n"]),
+                     "samples": tot["n"]}
+    return report
+
+
+def print_report(report: dict, file=sys.stdout) -> None:
+    print(f"{'category':<12} {'AUC k=0':>8} {'pos':>6} {'neg':>6} | {'Langevin CF+FC':>14} {'best half':>10} "
+          f"{'CF':>6} {'samples':>8}", file=file)
+    for cat, r in report.items():
+        print(f"{cat:<12} {r['auc']:>8.3f} {r['positives']:>6} {r['negatives']:>6} | {r['langevin_good']:>14.2f} "
+              f"{r['langevin_good_best_half']:>10.2f} {r['langevin_collision_free']:>6.2f} {r['samples']:>8}", file=file)
+    print("targets: AUC >= 0.95, Langevin CF+FC >= 0.90; " + PAPER, file=file)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--data", type=Path, required=True, help="held-out dataset folder")
+    ap.add_argument("--weights", type=Path, default=DEFAULT_WEIGHTS)
+    ap.add_argument("--samples", type=int, default=64, help="Langevin samples per view")
+    ap.add_argument("--views", type=int, default=1, help="partial views per object")
+    ap.add_argument("--json", type=Path, default=None, help="also write the report here")
+    args = ap.parse_args(argv)
+    report = evaluate(args.data, args.weights, args.samples, args.views,
+                      lambda m: print(m, file=sys.stderr, flush=True))
+    print_report(report)
+    if args.json:
+        args.json.write_text(json.dumps(report, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,270 @@
+"""Train the grasp energy: denoising score matching on SE(3) plus a ranking term.
+
+Denoising score matching: a positive grasp H0 of an example is perturbed,
+t = t0 + sigma(k) z_t, R = exp(sigma(k) z_w) R0, with k uniform in [0, 1]
+(coarse: object size, any rotation; fine: 2 mm, about a degree), and the
+energy's pose gradient at the perturbed pose is trained towards the score
+of that perturbation: loss |sigma dE/dphi - z|^2.
+
+Ranking: at k = 0 the energy of labelled positives should lie below that
+of labelled negatives (collisions, slips, pads off the object) seen by the
+same view: loss softplus(E_pos - E_neg) over all pairs. The labels come
+from the C++ runtime's collision and force-closure code.
+
+Examples are partial views of the training objects and, a share of the
+time, part-only clouds (named parts and ball-shaped sub-regions) so that
+E(H, k, Pt) learns what part guidance gives it. The objects of the
+validation folder (or a held-out share of the training folders) are never
+trained on.
+
+    unidiffgrasp train --data DIR [DIR ...] --out CKPT [--preset shipped|tiny] [--minutes M]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from .data import Example, LabelledObject, load_object, make_example, object_folders
+from .model import SCALE_M, GraspEnergy, ModelConfig, sigma, so3_exp
+
+
+@dataclass
+class TrainConfig:
+    steps: int = 4000
+    minutes: float = 0.0  # stop early after this long (0: no limit)
+    objects_per_step: int = 4
+    dsm_grasps: int = 96  # perturbed positives per example
+    rank_grasps: int = 48  # positives and as many negatives per example for the ranking term
+    rank_weight: float = 1.0
+    part_share: float = 0.3
+    lr: float = 1e-3
+    val_every: int = 250
+    val_objects: int = 40
+    seed: int = 0
+    model: ModelConfig = field(default_factory=ModelConfig)
+
+
+PRESETS = {
+    "shipped": TrainConfig(),
+    "tiny": TrainConfig(steps=60, objects_per_step=2, dsm_grasps=32, rank_grasps=16, val_every=30, val_objects=4,
+                        model=ModelConfig(point_hidden=8, point_features=8, head_hidden=[32])),
+}
+
+
+def auc(neg_scores: np.ndarray, pos_scores: np.ndarray) -> float:
+    """P(score of a negative > score of a positive) (ties count half): ROC-AUC with energy as the score."""
+    if len(neg_scores) == 0 or len(pos_scores) == 0:
+        return float("nan")
+    allv = np.concatenate([pos_scores, neg_scores])
+    order = allv.argsort(kind="mergesort")
+    ranks = np.empty(len(allv))
+    ranks[order] = np.arange(1, len(allv) + 1)
+    for v in np.unique(allv[np.diff(np.sort(allv), prepend=np.nan) == 0]):  # average tied ranks
+        ranks[allv == v] = ranks[allv == v].mean()
+    r_neg = ranks[len(pos_scores):].sum()
+    n_n, n_p = len(neg_scores), len(pos_scores)
+    return float((r_neg - n_n * (n_n + 1) / 2) / (n_n * n_p))
+
+
+def dsm_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator) -> torch.Tensor | None:
+    pos = np.flatnonzero(ex.positive & ex.supported)
+    if len(pos) == 0:
+        return None
+    pick = rng.choice(pos, n)
+    k = torch.from_numpy((rng.random(n) ** 1.5).astype(np.float32))  # more of the fine levels
+    s = sigma(k, model.cfg)[:, None]
+    z = torch.from_numpy(rng.standard_normal((n, 6)).astype(np.float32))
+    R = so3_exp(s * z[:, 3:]) @ torch.from_numpy(ex.R[pick])
+    t = torch.from_numpy(ex.t[pick]) + s * z[:, :3]
+    _, g = model.energy_and_grad(R, t, k, torch.from_numpy(ex.cloud), create_graph=True)
+    return ((s * g - z) ** 2).mean()
+
+
+def rank_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator) -> torch.Tensor | None:
+    pos = np.flatnonzero(ex.positive & ex.supported)
+    neg = np.flatnonzero(~ex.positive & ex.supported)
+    if len(pos) == 0 or len(neg) == 0:
+        return None
+    idx = np.concatenate([rng.choice(pos, n), rng.choice(neg, n)])
+    e = model(torch.from_numpy(ex.R[idx]), torch.from_numpy(ex.t[idx]), torch.zeros(2 * n),
+              torch.from_numpy(ex.cloud))
+    return torch.nn.functional.softplus(e[:n, None] - e[None, n:]).mean()
+
+
+def energies_at_k0(model: GraspEnergy, ex: Example, batch: int = 256) -> np.ndarray:
+    out = []
+    cloud = torch.from_numpy(ex.cloud)
+    with torch.no_grad():
+        for a in range(0, len(ex.R), batch):
+            R, t = torch.from_numpy(ex.R[a:a + batch]), torch.from_numpy(ex.t[a:a + batch])
+            out.append(model(R, t, torch.zeros(len(R)), cloud).numpy())
+    return np.concatenate(out) if out else np.zeros(0)
+
+
+class Validation:
+    """Fixed held-out examples (first view, whole object) with fixed noise draws."""
+
+    def __init__(self, objects: list[LabelledObject], cfg: TrainConfig, centre_m: np.ndarray):
+        rng = np.random.default_rng(12345)
+        self.examples = [e for e in (make_example(o, 0, cfg.model, centre_m, None) for o in objects) if e is not None]
+        self.rngs_seed = 777
+        self.cfg = cfg
+
+    def __call__(self, model: GraspEnergy) -> dict:
+        rng = np.random.default_rng(self.rngs_seed)
+        dsm = []
+        pos, neg = [], []
+        for ex in self.examples:
+            loss = dsm_loss(model, ex, 32, rng)
+            if loss is not None:
+                dsm.append(float(loss.detach()))
+            e = energies_at_k0(model, ex)
+            pos.append(e[ex.positive & ex.supported])
+            neg.append(e[~ex.positive & ex.supported])
+        return {"dsm": float(np.mean(dsm)) if dsm else float("nan"),
+                "auc": auc(np.concatenate(neg), np.concatenate(pos)) if pos else float("nan")}
+
+
+def load_objects(folders: list[Path], log) -> list[LabelledObject]:
+    out = []
+    t0 = time.monotonic()
+    for i, f in enumerate(folders):
+        out.append(load_object(f))
+        if (i + 1) % 200 == 0:
+            log(f"loaded {i + 1}/{len(folders)} objects ({time.monotonic() - t0:.0f} s)")
+    return out
+
+
+def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None = None, log=None) -> dict:
+    log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
+    torch.manual_seed(cfg.seed)
+    rng = np.random.default_rng(cfg.seed)
+    torch.set_num_threads(os.cpu_count() or 1)
+    folders = [f for d in data for f in object_folders(d)]
+    if val_data is not None:
+        val_folders = object_folders(val_data)[: cfg.val_objects]
+    else:  # hold out a fixed share of the training folders
+        perm = np.random.default_rng(0).permutation(len(folders))
+        val_folders = [folders[i] for i in perm[: cfg.val_objects]]
+        held = set(val_folders)
+        folders = [f for f in folders if f not in held]
+    if not folders:
+        raise FileNotFoundError(f"no labelled objects under {', '.join(map(str, data))}")
+    log(f"training on {len(folders)} objects, validating on {len(val_folders)}")
+    objects = load_objects(folders, log)
+    model = GraspEnergy(cfg.model)
+    centre_m = model.grasp_centre.numpy() * SCALE_M
+    validate = Validation(load_objects(val_folders, log), cfg, centre_m)
+    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
+    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: 0.5 * (1 + math.cos(math.pi * min(1.0, s / cfg.steps))))
+    history = []
+    t0 = time.monotonic()
+    run_dsm = run_rank = None
+    best = math.inf
+    for step in range(1, cfg.steps + 1):
+        opt.zero_grad()
+        losses = []
+        for _ in range(cfg.objects_per_step):
+            obj = objects[rng.integers(len(objects))]
+            ex = make_example(obj, int(rng.integers(len(obj.views))), cfg.model, centre_m, rng, cfg.part_share)
+            if ex is None:
+                continue
+            ld = dsm_loss(model, ex, cfg.dsm_grasps, rng)
+            lr_ = None if ex.is_part else rank_loss(model, ex, cfg.rank_grasps, rng)
+            total = sum(x for x in (ld, None if lr_ is None else cfg.rank_weight * lr_) if x is not None)
+            if not torch.is_tensor(total):
+                continue
+            (total / cfg.objects_per_step).backward()
+            losses.append((float(ld.detach()) if ld is not None else math.nan,
+                           float(lr_.detach()) if lr_ is not None else math.nan))
+        torch.nn.utils.clip_grad_norm_(model.parameters(), 10.0)
+        opt.step()
+        sched.step()
+        if losses:
+            d, r = np.nanmean([x[0] for x in losses]), np.nanmean([x[1] for x in losses]) if any(
+                not math.isnan(x[1]) for x in losses) else math.nan
+            run_dsm = d if run_dsm is None else 0.95 * run_dsm + 0.05 * d
+            if not math.isnan(r):
+                run_rank = r if run_rank is None else 0.95 * run_rank + 0.05 * r
+        elapsed = time.monotonic() - t0
+        out_of_time = cfg.minutes > 0 and elapsed > 60 * cfg.minutes
+        if step % cfg.val_every == 0 or step == cfg.steps or out_of_time:
+            v = validate(model)
+            eta = elapsed / step * (cfg.steps - step)
+            if cfg.minutes > 0:
+                eta = min(eta, max(0.0, 60 * cfg.minutes - elapsed))
+            history.append({"step": step, "seconds": elapsed, "train_dsm": run_dsm, "train_rank": run_rank, **v})
+            log(f"step {step}/{cfg.steps}  dsm {run_dsm:.4f}  rank {run_rank or math.nan:.4f}  "
+                f"val dsm {v['dsm']:.4f} auc {v['auc']:.4f}  lr {sched.get_last_lr()[0]:.2e}  "
+                f"{elapsed / 60:.1f} min, {eta / 60:.1f} min left")
+            save_checkpoint(out, model, cfg, history)
+            best = min(best, v["dsm"])
+        if out_of_time:
+            log(f"time budget of {cfg.minutes} min reached at step {step}")
+            break
+    save_checkpoint(out, model, cfg, history)
+    return {"steps": history[-1]["step"] if history else 0, "seconds": time.monotonic() - t0, "history": history}
+
+
+def save_checkpoint(path: Path, model: GraspEnergy, cfg: TrainConfig, history: list) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    torch.save({"model": model.state_dict(), "model_config": asdict(cfg.model), "train_config": asdict(cfg),
+                "gripper": model.gripper, "history": history}, tmp)
+    os.replace(tmp, path)
+
+
+def load_checkpoint(path: Path) -> tuple[GraspEnergy, dict]:
+    ck = torch.load(path, map_location="cpu", weights_only=False)
+    model = GraspEnergy(ModelConfig(**ck["model_config"]), ck["gripper"])
+    model.load_state_dict(ck["model"])
+    model.eval()
+    return model, ck
+
+
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--data", nargs="+", required=True, type=Path, help="dataset folder(s) from `unidiffgrasp dataset`")
+    ap.add_argument("--val-data", type=Path, default=None, help="held-out dataset folder (default: hold out objects)")
+    ap.add_argument("--out", required=True, type=Path, help="checkpoint file (written at every validation)")
+    ap.add_argument("--preset", choices=sorted(PRESETS), default="shipped", help="configuration (default: shipped)")
+    ap.add_argument("--steps", type=int, default=None, help="optimizer steps (default: the preset's)")
+    ap.add_argument("--minutes", type=float, default=None, help="stop after this many minutes")
+    ap.add_argument("--seed", type=int, default=None, help="seed (default: the preset's)")
+
+
+def run(args: argparse.Namespace) -> int:
+    cfg = PRESETS[args.preset]
+    cfg = replace(cfg, **{k: v for k, v in (("steps", args.steps), ("minutes", args.minutes), ("seed", args.seed))
+                          if v is not None})
+    result = train(args.data, args.out, cfg, args.val_data)
+    last = result["history"][-1] if result["history"] else {}
+    print(json.dumps({"checkpoint": str(args.out), "steps": result["steps"], "minutes": result["seconds"] / 60,
+                      "val": {k: last.get(k) for k in ("dsm", "auc")}}))
+    return 0
+
+
+def register(subparsers) -> None:
+    sp = subparsers.add_parser("train", help="train the grasp energy on a synthetic dataset",
+                               description=__doc__.splitlines()[0])
+    add_arguments(sp)
+    sp.set_defaults(func=run)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_arguments(ap)
+    return run(ap.parse_args(argv))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,118 @@
+"""The torch grasp energy: invariance, its pose gradient against finite
+differences, clouds prepared as the runtime prepares them, and the tiny
+configuration trained, exported and read back end to end."""
+import json
+import struct
+
+import numpy as np
+import pytest
+import torch
+
+from energy_export.data import prepare_cloud
+from energy_export.export import parity_fixture, read_weights, write_weights
+from energy_export.model import GraspEnergy, ModelConfig, so3_exp, voxel_downsample
+from energy_export.train import PRESETS, auc, load_checkpoint, train
+from unidiffgrasp.world.dataset import generate
+
+from test_grasp_labels import label_exe
+
+
+def _cloud_and_poses(seed=0, n=24):
+    rng = np.random.default_rng(seed)
+    u = rng.standard_normal((1500, 3))
+    cloud = voxel_downsample(u / np.linalg.norm(u, axis=1, keepdims=True) * [0.4, 0.3, 0.5], 0.06)
+    R = so3_exp(torch.from_numpy(rng.standard_normal((n, 3)).astype(np.float32)))
+    t = torch.from_numpy(cloud[rng.integers(len(cloud), size=n)] + 0.1 * rng.standard_normal((n, 3)).astype(np.float32))
+    return torch.from_numpy(cloud), R, t, torch.from_numpy(rng.uniform(0, 1, n).astype(np.float32))
+
+
+def test_energy_is_invariant_to_moving_cloud_and_grasp_together():
+    torch.manual_seed(0)
+    model = GraspEnergy()
+    cloud, R, t, k = _cloud_and_poses()
+    Q = so3_exp(torch.tensor([[0.4, -1.2, 0.7]]))[0]
+    shift = torch.tensor([0.3, -0.5, 1.1])
+    with torch.no_grad():
+        a = model(R, t, k, cloud)
+        b = model(Q @ R, t @ Q.T + shift, k, cloud @ Q.T + shift)
+    assert torch.allclose(a, b, rtol=1e-4, atol=1e-5)
+
+
+def test_pose_gradient_matches_finite_differences_in_double():
+    torch.manual_seed(1)
+    model = GraspEnergy().double()
+    cloud, R, t, k = (x.double() for x in _cloud_and_poses(1))
+    _, g = model.energy_and_grad(R, t, k, cloud)
+    h = 1e-6
+    fd = torch.zeros_like(g)
+    for a in range(6):
+        for sgn in (1.0, -1.0):
+            phi = torch.zeros(len(R), 6, dtype=torch.float64)
+            phi[:, a] = sgn * h
+            Rp = so3_exp(phi[:, 3:]) @ R if a >= 3 else R
+            with torch.no_grad():
+                fd[:, a] += sgn * model(Rp, t + phi[:, :3], k, cloud) / (2 * h)
+    err = (fd - g).norm(dim=1) / g.norm(dim=1).clamp_min(1e-3)
+    assert float(err.max()) < 1e-4
+
+
+def test_far_from_the_cloud_the_energy_grows_with_distance_and_sharper_at_low_noise():
+    model = GraspEnergy()
+    cloud, R, _, _ = _cloud_and_poses(2, n=1)
+    t = torch.tensor([[3.0, 0, 0], [4.0, 0, 0]])
+    with torch.no_grad():
+        coarse = model(R.repeat(2, 1, 1), t, torch.ones(2), cloud)
+        fine = model(R.repeat(2, 1, 1), t, torch.zeros(2), cloud)
+    assert coarse[1] > coarse[0] and fine[1] > fine[0] and fine[0] > 100 * coarse[0]
+
+
+def test_voxel_downsample_gives_centroids_in_lexicographic_voxel_order():
+    pts = np.array([[0.01, 0.01, 0.01], [0.03, 0.02, 0.0], [0.07, 0.0, 0.0], [-0.01, 0.0, 0.0]])
+    out = voxel_downsample(pts, 0.06)
+    np.testing.assert_allclose(out, [[-0.01, 0, 0], [0.02, 0.015, 0.005], [0.07, 0, 0]], atol=1e-7)
+    capped = prepare_cloud(np.random.default_rng(0).uniform(-0.1, 0.1, (5000, 3)), np.zeros(3), ModelConfig(), None)
+    assert len(capped) == ModelConfig().max_points
+
+
+def test_auc_counts_ties_half_and_orders_by_energy():
+    assert auc(np.array([2.0, 3.0]), np.array([0.0, 1.0])) == 1.0
+    assert auc(np.array([0.0]), np.array([1.0])) == 0.0
+    assert auc(np.array([1.0]), np.array([1.0])) == 0.5
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    label_exe()
+    root = tmp_path_factory.mktemp("energy")
+    generate(root / "data", n_objects=6, n_views=2, jobs=2, seed=11,
+             label_args=["--antipodal", "60", "--near-surface", "30", "--hard-negatives", "20"])
+    cfg = PRESETS["tiny"]
+    result = train([root / "data"], root / "tiny.pt", cfg)
+    return root, result
+
+
+def test_tiny_configuration_trains_with_validation_and_checkpoints(tiny_run):
+    root, result = tiny_run
+    assert result["steps"] == PRESETS["tiny"].steps
+    assert result["seconds"] < 120
+    hist = result["history"]
+    assert len(hist) >= 2 and all(np.isfinite(h["train_dsm"]) for h in hist)
+    model, ck = load_checkpoint(root / "tiny.pt")
+    assert ck["train_config"]["seed"] == PRESETS["tiny"].seed and model.cfg.point_features == 8
+
+
+def test_export_round_trip_and_corrupt_files_are_refused(tiny_run):
+    root, _ = tiny_run
+    model, _ = load_checkpoint(root / "tiny.pt")
+    header = write_weights(model, root / "tiny.bin", {"steps": 60})
+    assert header["gripper"] == model.gripper["name"] and header["tensors"][0]["name"] == "query_points"
+    back = read_weights(root / "tiny.bin")
+    a, b = parity_fixture(model), parity_fixture(back)
+    assert a["energy"] == b["energy"] and a["gradient"] == b["gradient"]
+    raw = (root / "tiny.bin").read_bytes()
+    (root / "short.bin").write_bytes(raw[:-10])
+    with pytest.raises(ValueError, match="truncated"):
+        read_weights(root / "short.bin")
+    n = struct.unpack("<I", raw[8:12])[0]
+    head = json.loads(raw[12:12 + n])
+    assert head["data_floats"] * 4 == len(raw) - 12 - n
