@@ -30,7 +30,7 @@ def test_binary_grounds_the_mug_scene(mug_scene, tmp_path):
     assert proc.returncode == 0, proc.stderr
     res = json.loads(out.read_text())
     assert res["type"] == "unidiffgrasp.result" and res["version"] == 1
-    assert res["status"] == "no_model"  # honest until the energy model lands
+    assert res["status"] in ("ok", "no_grasp") and res["candidates"]["samples"] > 0
     assert res["grounding"]["camera"] == "task"
     assert res["candidates"]["part_points"] >= 50
     assert res["candidates"]["object_points"] > res["candidates"]["part_points"]

@@ -29,7 +29,7 @@ def test_python_feeds_the_binary_through_the_channel(mug_scene, tmp_path):
         for task_id in ids:
             res = channel.wait_for_result(chan, task_id, timeout_s=60)
             assert res["type"] == "unidiffgrasp.result" and res["id"] == task_id
-            assert res["status"] == "no_model"
+            assert res["status"] in ("ok", "no_grasp") and res["candidates"]["samples"] > 0
             assert res["candidates"]["part_points"] > 0
         with pytest.raises(MessageError, match="missing.ply"):
             channel.wait_for_result(chan, "broken", timeout_s=60)

@@ -110,20 +110,20 @@ def test_bad_inputs_are_one_line_errors(tmp_path, capsys):
         assert rc == 2 and err.count("\n") == 1 and what in err, (args, err)
 
 
-def test_run_writes_the_task_runs_the_binary_and_says_no_model(pot_scene, tmp_path, capsys):
+def test_run_writes_the_task_runs_the_binary_and_reports_its_status(pot_scene, tmp_path, capsys):
     grasp_exe()  # fails with the build hint when the binary is missing
     scene_dir, _ = pot_scene
     out = tmp_path / "run"
     rc, stdout, err = run_cli(["run", "I'd like to stew some soup", "--scene", scene_dir, "--out", out], capsys)
     assert rc == 0, err
     result = json.loads((out / "result.json").read_text())
-    assert result["status"] == "no_model" and result["mode"] == "dual"
+    assert result["status"] == "no_grasp" and result["mode"] == "dual"  # dual-arm selection: issue 7
     assert result["grounding"]["regions"]["split"] == "semantic"
     assert (out / "render.png").is_file()
     task = load_task(out / "task.json")
     assert task.parts == ["handle_left", "handle_right"] and task.id == result["id"]
     assert "pot: handle_left + handle_right, dual" in stdout
-    assert "no_model: NO GRASP PLANNED" in stdout
+    assert "no_grasp: dual-arm pair selection is not built yet" in stdout
     assert str(out / "render.png") in stdout and "timing" in stdout
     assert len(stdout.splitlines()) <= 24  # one screen
 

@@ -67,15 +67,22 @@ class Cli : public ::testing::Test {
 
 }  // namespace
 
-TEST_F(Cli, TaskRunsGroundingAndWritesAnHonestNoModelResult) {
+TEST_F(Cli, TaskRunsGroundingThenDiffusionAndSelection) {
   const RunResult r = grasp({"--task", (dir / "task.json").string(), "--render", (dir / "render.png").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json res = readJsonFile(dir / "result.json");
   EXPECT_EQ(res["type"], "unidiffgrasp.result");
   EXPECT_EQ(res["version"], 1);
   EXPECT_EQ(res["id"], "t1");
-  EXPECT_EQ(res["status"], "no_model");
-  EXPECT_TRUE(res["grasps"].empty());
+  ASSERT_TRUE(res["status"] == "ok" || res["status"] == "no_grasp") << res.dump();
+  EXPECT_EQ(res["grasps"].size(), res["status"] == "ok" ? 1u : 0u);
+  if (res["status"] == "no_grasp") {
+    EXPECT_FALSE(res["reason"].get<std::string>().empty());
+  }
+  EXPECT_EQ(res["candidates"]["samples"].get<int>(), 128);  // --diffusion.samples default
+  EXPECT_LE(res["candidates"]["collision_free"].get<int>(), 128);
+  EXPECT_TRUE(res["timing_ms"].contains("plan.diffusion"));
+  EXPECT_EQ(res["grounding"]["method"], "part-guided");
   EXPECT_GT(res["candidates"]["object_points"].get<int>(), 200);
   EXPECT_GT(res["candidates"]["part_points"].get<int>(), 20);
   EXPECT_TRUE(res["timing_ms"].contains("grounding.masks"));
@@ -111,7 +118,8 @@ TEST_F(Cli, HelpListsTheFlagsAndTheTunablesWithDefaults) {
   const RunResult r = runProgram(UNIDIFF_GRASP_EXE, {"--help"});
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--scene", "--mask", "--object-mask", "--task", "--out", "--mode", "--samples", "--seed",
-                           "--render", "--weights", "--grounding.object-points"}) {
+                           "--render", "--weights", "--method", "--grounding.object-points", "--diffusion.samples",
+                           "--diffusion.annealed-steps", "--collision.allowed-points", "--selection.max-ik-candidates"}) {
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
   }
   EXPECT_NE(r.out.find("2048"), std::string::npos);  // a default shown
@@ -147,6 +155,21 @@ TEST_F(Cli, TruncatedPly) {
 TEST_F(Cli, ZeroVertexPly) {
   writeText("scene.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n");
   expectInputError(grasp({"--task", (dir / "task.json").string()}), "scene.ply", "zero vertices");
+}
+
+TEST_F(Cli, MissingOrTruncatedWeights) {
+  expectInputError(grasp({"--task", (dir / "task.json").string(), "--weights", (dir / "nope.bin").string()}), "nope.bin",
+                   "cannot open");
+  std::ifstream in(std::filesystem::path(UNIDIFF_MODELS_DIR) / "energy" / "energy.bin", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  writeText("cut.bin", bytes.substr(0, bytes.size() / 2));
+  expectInputError(grasp({"--task", (dir / "task.json").string(), "--weights", (dir / "cut.bin").string()}), "cut.bin",
+                   "truncated");
+  EXPECT_FALSE(std::filesystem::exists(dir / "result.json"));
+}
+
+TEST_F(Cli, UnknownMethod) {
+  expectInputError(grasp({"--task", (dir / "task.json").string(), "--method", "magic"}), "--method", "not one of");
 }
 
 TEST_F(Cli, MaskOfAnotherSize) {
@@ -238,7 +261,7 @@ TEST_F(Cli, WatchChannelPlansEachTaskAndReportsBadOnesWithoutStopping) {
   writeJsonFileAtomic(channel / "tasks" / "c.json", t);
   const RunResult r = runProgram(UNIDIFF_GRASP_EXE, {"--watch", channel.string(), "--watch-idle", "0.5", "--quiet"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(readJsonFile(channel / "results" / "first.json")["status"], "no_model");
+  EXPECT_NE(readJsonFile(channel / "results" / "first.json")["status"], "no_model");
   EXPECT_EQ(readJsonFile(channel / "results" / "second.json")["id"], "second");
   EXPECT_TRUE(std::filesystem::exists(channel / "results" / "first.png"));
   EXPECT_TRUE(std::filesystem::exists(channel / "results" / "b.error"));

@@ -1,14 +1,35 @@
 #pragma once
 // The one typed config of the planner: every tunable a user may set, with its
 // default, grouped by pipeline stage, and exposed as --<stage>.<name> flags.
+#include <string>
+
 #include <CLI/CLI.hpp>
 
+#include "unidiff/collision/collision_config.hpp"
+#include "unidiff/diffusion/langevin.hpp"
 #include "unidiff/grounding/grounding_config.hpp"
+#include "unidiff/selection/part_hit.hpp"
+#include "unidiff/selection/single_arm.hpp"
 
 namespace unidiff {
 
+/// How grasps are generated (the paper's Table 1 rows).
+enum class GraspMethod {
+  Object,      ///< unconstrained on P, best energy (GroundedSAM + GraspNet-like)
+  Filter,      ///< unconstrained on P, keep samples on Pt, best energy (ThinkGrasp-like)
+  PartGuided,  ///< part-guided diffusion (ours)
+};
+const char* toString(GraspMethod m);
+/// "object" | "filter" | "part-guided"; throws InputError("--method") otherwise.
+GraspMethod parseGraspMethod(const std::string& text);
+
 struct PlannerConfig {
   GroundingConfig grounding;
+  LangevinConfig diffusion;
+  CollisionConfig collision{0.0, 2, 0.0};  ///< scene checks tolerate 2 noisy points
+  SelectionConfig selection;
+  PartHitConfig part_hit;
+  GraspMethod method = GraspMethod::PartGuided;
 };
 
 /// Adds one flag per tunable to `app` (shown with its default by --help).

@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "unidiff/app/cli_program.hpp"
+#include "unidiff/app/planner.hpp"
 #include "unidiff/common/error.hpp"
 #include "unidiff/common/paths.hpp"
 #include "unidiff/config.hpp"
@@ -35,7 +36,8 @@ struct GraspOptions {
   std::string task;
   std::string out = "result.json";
   std::string mode;
-  int samples = 256;
+  int samples = 0;  // 0: --diffusion.samples
+  std::string method = "part-guided";
   std::uint64_t seed = 0;
   std::string render;
   std::string weights;
@@ -90,7 +92,8 @@ Json countsToJson(const std::map<std::string, long long>& counts) {
   return j;
 }
 
-void renderGrounding(const std::filesystem::path& file, const SceneScan& scan, const Camera& camera, const GroundedScene& g) {
+void renderPlan(const std::filesystem::path& file, const SceneScan& scan, const Camera& camera, const GroundedScene& g,
+                const Result& r, const std::vector<SampledGrasp>& samples, const GripperModel& gripper) {
   cv::Mat3b img = sceneImage(scan, camera);
   drawPoints(img, g.object, camera, cv::Scalar(60, 200, 60), 1);
   const cv::Scalar part_colours[] = {cv::Scalar(40, 40, 230), cv::Scalar(230, 120, 30)};
@@ -100,22 +103,39 @@ void renderGrounding(const std::filesystem::path& file, const SceneScan& scan, c
   } else {
     for (std::size_t i = 0; i < g.parts.size(); ++i) drawPoints(img, g.parts[i], camera, part_colours[i % 2], 2);
   }
+  // Every sample's centre as a small dot (yellow on the part, grey elsewhere), the chosen gripper on top.
+  for (const SampledGrasp& s : samples) {
+    Cloud c;
+    const Eigen::Vector3d p = s.T_base_grasp * gripper.graspCentre();
+    c.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+    drawPoints(img, c, camera, s.on_part ? cv::Scalar(0, 220, 255) : cv::Scalar(160, 160, 160), 3);
+  }
+  for (const GraspResult& gr : r.grasps) drawGripper(img, gripper, gr.T_base_grasp, gr.open_width, camera, cv::Scalar(255, 0, 255), 2);
   const std::string legend = g.regions ? "green: object P   red: left region   blue: right region"
-                                       : "green: object P   red: target part Pt";
-  cv::putText(img, legend, cv::Point(20, 40), cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
-  cv::putText(img, "no grasp model loaded: grounding only", cv::Point(20, 80), cv::FONT_HERSHEY_SIMPLEX, 0.9,
-              cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+                                       : "green: object P   red: target part Pt   dots: sample centres (yellow on Pt)";
+  cv::putText(img, legend, cv::Point(20, 40), cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+  std::string status = std::string("status ") + toString(r.status);
+  if (!r.grasps.empty()) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ": %s arm, width %.1f mm, energy %.2f (magenta)", r.grasps[0].arm.c_str(),
+                  1e3 * r.grasps[0].width, r.grasps[0].energy);
+    status += buf;
+  } else {
+    status += ": " + r.reason;
+  }
+  cv::putText(img, status, cv::Point(20, 80), cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
   writeImageAtomic(file, img);
 }
 
-int plan(const GraspOptions& o, const PlannerConfig& cfg) {
+int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanner& planner) {
   StageTimer timer;
   const PlanInputs in = mergeInputs(o);
-  if (!o.weights.empty()) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(o.weights, ec)) throw InputError(o.weights, "file not found");
-  }
-  if (o.samples <= 0) throw InputError("--samples", "must be positive");
+  if (o.samples < 0) throw InputError("--samples", "must be positive");
+  PlannerConfig cfg = base_cfg;
+  if (o.samples > 0) cfg.diffusion.samples = o.samples;
+  if (cfg.diffusion.samples <= 0) throw InputError("--diffusion.samples", "must be positive");
+  cfg.method = parseGraspMethod(o.method);
+  cfg.collision.validate();
   const std::filesystem::path out(o.out);
   requireOutputFolder(out);  // refuse bad output paths before any work
   if (!o.render.empty()) requireOutputFolder(o.render);
@@ -136,8 +156,6 @@ int plan(const GraspOptions& o, const PlannerConfig& cfg) {
   Result r;
   r.id = in.id;
   r.mode = in.mode;
-  r.status = ResultStatus::NoModel;
-  r.reason = "no grasp energy model is loaded: this build has no energy runtime yet, so only grounding ran";
   r.grounding = {{"counts", countsToJson(g.counts)},
                  {"object_from_mask", g.object_from_mask},
                  {"camera", in.camera_from_rig ? "rig" : "task"}};
@@ -146,18 +164,32 @@ int plan(const GraspOptions& o, const PlannerConfig& cfg) {
                               {"left_points", g.regions->left.size()},
                               {"right_points", g.regions->right.size()}};
   }
+  r.grounding["method"] = toString(cfg.method);
   r.candidates = {{"object_points", static_cast<long long>(g.object.size())}, {"part_points", g.counts.at("part_points")}};
+  std::vector<SampledGrasp> samples;
+  StageTimer plan_timer;
+  planner.plan(g, in.camera, cfg, o.seed, r, plan_timer, &samples);
+  timer.add(plan_timer, "plan.");
+  if (!o.render.empty()) renderPlan(o.render, scan, in.camera, g, r, samples, planner.gripper());
+  timer.mark("write_outputs");
   for (const auto& s : timer.stages()) r.timing_ms.push_back(s);
-
-  if (!o.render.empty()) renderGrounding(o.render, scan, in.camera, g);
   writeResult(out, r);
 
   if (!o.quiet) {
     std::printf("grounding: P %zu points (%s), Pt %lld points in %zu region(s), scene %zu points\n", g.object.size(),
                 g.object_from_mask ? "object mask" : "recovered by table removal + clustering",
                 g.counts.at("part_points"), g.parts.size(), g.scene.size());
+    std::printf("candidates:");
+    for (const auto& [stage, n] : r.candidates) std::printf(" %s %lld", stage.c_str(), n);
+    std::printf("\n");
+    if (!r.grasps.empty()) {
+      const GraspResult& gr = r.grasps[0];
+      const Eigen::Vector3d p = gr.T_base_grasp.translation();
+      std::printf("grasp: %s arm at (%.3f, %.3f, %.3f) m in base, width %.1f mm, energy %.3f\n", gr.arm.c_str(), p.x(), p.y(),
+                  p.z(), 1e3 * gr.width, gr.energy);
+    }
     for (const auto& [stage, ms] : timer.stages()) std::printf("  %-28s %8.1f ms\n", stage.c_str(), ms);
-    std::printf("status: %s (%s)\nwrote %s%s%s\n", toString(r.status), r.reason.c_str(), out.string().c_str(),
+    std::printf("status: %s%s%s\nwrote %s%s%s\n", toString(r.status), r.reason.empty() ? "" : ": ", r.reason.c_str(), out.string().c_str(),
                 o.render.empty() ? "" : " and ", o.render.c_str());
   }
   return 0;
@@ -168,7 +200,7 @@ int plan(const GraspOptions& o, const PlannerConfig& cfg) {
 /// to DIR/tasks/done/. A bad task gets DIR/results/<file>.error (one line) and
 /// the loop goes on. Stops when DIR/stop exists or after `idle_s` seconds
 /// without a task (0 = never).
-int serveChannel(const GraspOptions& base, const PlannerConfig& cfg) {
+int serveChannel(const GraspOptions& base, const PlannerConfig& cfg, const GraspPlanner& planner) {
   namespace fs = std::filesystem;
   const fs::path dir(base.watch);
   const fs::path tasks = dir / "tasks", results = dir / "results", done = tasks / "done";
@@ -194,7 +226,7 @@ int serveChannel(const GraspOptions& base, const PlannerConfig& cfg) {
         const std::string id = loadTask(task).id;
         o.out = (results / (id + ".json")).string();
         o.render = (results / (id + ".png")).string();
-        plan(o, cfg);
+        plan(o, cfg, planner);
       } catch (const std::exception& e) {
         std::ofstream(results / (task.stem().string() + ".error")) << e.what() << '\n';
         std::fprintf(stderr, "unidiff_grasp: error: %s\n", e.what());
@@ -231,18 +263,23 @@ int runGraspCli(int argc, char** argv) {
   app.add_option("--out", o.out, "result.json to write (whole or not at all)")->capture_default_str();
   app.add_option("--mode", o.mode, "single | dual (default: the task's, else single)")
       ->check(CLI::IsMember({"single", "dual"}));
-  app.add_option("--samples", o.samples, "diffusion samples per arm (used once an energy model is loaded)")
+  app.add_option("--samples", o.samples, "diffusion samples (default: --diffusion.samples)");
+  app.add_option("--method", o.method, "part-guided (ours) | object (unconstrained on P) | filter (unconstrained, kept on Pt)")
       ->capture_default_str();
   app.add_option("--seed", o.seed, "random seed")->capture_default_str();
   app.add_option("--render", o.render, "PNG of the scene with what was grounded and chosen drawn in");
-  app.add_option("--weights", o.weights, "exported energy weights file");
+  app.add_option("--weights", o.weights, "exported energy weights (default: models/energy/energy.bin)");
   app.add_flag("--quiet", o.quiet, "print nothing on success");
   app.add_option("--watch", o.watch, "serve a channel folder: DIR/tasks/*.json -> DIR/results/<id>.json (+ .png)");
   app.add_option("--watch-idle", o.watch_idle_s, "with --watch: stop after this many seconds without a task (0 = never; "
                                                   "creating DIR/stop also stops it)")->capture_default_str();
   addConfigOptions(app, cfg);
 
-  return runCliProgram("unidiff_grasp", app, argc, argv, [&] { return o.watch.empty() ? plan(o, cfg) : serveChannel(o, cfg); });
+  return runCliProgram("unidiff_grasp", app, argc, argv, [&] {
+    parseGraspMethod(o.method);  // a bad --method fails before the models load
+    const GraspPlanner planner(o.weights);
+    return o.watch.empty() ? plan(o, cfg, planner) : serveChannel(o, cfg, planner);
+  });
 }
 
 }  // namespace unidiff

@@ -1,13 +1,32 @@
 #include "unidiff/config.hpp"
 
+#include "unidiff/common/error.hpp"
+
 namespace unidiff {
 
+const char* toString(GraspMethod m) {
+  switch (m) {
+    case GraspMethod::Object: return "object";
+    case GraspMethod::Filter: return "filter";
+    case GraspMethod::PartGuided: return "part-guided";
+  }
+  return "?";
+}
+
+GraspMethod parseGraspMethod(const std::string& text) {
+  for (GraspMethod m : {GraspMethod::Object, GraspMethod::Filter, GraspMethod::PartGuided})
+    if (text == toString(m)) return m;
+  throw InputError("--method", "'" + text + "' is not one of object, filter, part-guided");
+}
+
 void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
-  GroundingConfig& g = cfg.grounding;
-  const std::string group = "Grounding (masks + cloud -> P, Pt)";
-  auto add = [&](const std::string& name, auto& value, const std::string& help) {
-    app.add_option("--grounding." + name, value, help)->capture_default_str()->group(group);
+  auto adder = [&app](const std::string& stage, const std::string& group) {
+    return [&app, stage, group](const std::string& name, auto& value, const std::string& help) {
+      app.add_option("--" + stage + "." + name, value, help)->capture_default_str()->group(group);
+    };
   };
+  GroundingConfig& g = cfg.grounding;
+  auto add = adder("grounding", "Grounding (masks + cloud -> P, Pt)");
   add("edge-depth-jump", g.edge_depth_jump, "m; mask pixels spanning more depth than this in 3x3 are dropped (flying pixels)");
   add("min-component-pixels", g.min_component_pixels, "pixels; smaller mask components are dropped");
   add("min-component-fraction", g.min_component_fraction, "mask components below this fraction of the largest are dropped");
@@ -22,6 +41,27 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   add("plane-iterations", g.plane_iterations, "RANSAC iterations of the table plane");
   add("plane-max-tilt-deg", g.plane_max_tilt_deg, "deg; the table normal is within this of base +z");
   add("cluster-tolerance", g.cluster_tolerance, "m; Euclidean clustering distance (object recovery)");
+
+  LangevinConfig& d = cfg.diffusion;
+  auto addd = adder("diffusion", "Diffusion (annealed Langevin on SE(3))");
+  addd("samples", d.samples, "N, poses sampled together (also --samples)");
+  addd("annealed-steps", d.annealed_steps, "T, steps with the noise level falling from k = 1 to 0");
+  addd("refine-steps", d.refine_steps, "noise-free steps at k = 0 after annealing");
+  addd("step", d.step, "step size c = step * sigma(k)^2 (annealed phase)");
+  addd("refine-step", d.refine_step, "step size c = refine-step * sigma(0)^2 (refinement)");
+  addd("noise", d.noise, "scale of the injected noise");
+  addd("init-spread", d.init_spread, "std of the initial grasp-centre offset from a target point (units of 0.1 m)");
+  addd("max-translation", d.max_translation, "clip of one translation step (units of 0.1 m)");
+  addd("max-rotation", d.max_rotation, "clip of one rotation step (rad)");
+
+  auto addc = adder("collision", "Collision (gripper against the scene cloud)");
+  addc("point-radius", cfg.collision.point_radius, "m; each scene point is a sphere of this radius");
+  addc("allowed-points", cfg.collision.allowed_points, "scene points inside the gripper still counted as free (sensor noise)");
+
+  auto adds = adder("selection", "Selection (reachability, part hit)");
+  adds("max-ik-candidates", cfg.selection.max_ik_candidates, "IK is tried on at most this many collision-free grasps");
+  adds("ik-restarts", cfg.selection.ik.max_restarts, "random IK restarts per solve");
+  adds("part-reach", cfg.part_hit.reach, "m; a grasp is on Pt when its centre is this close to a Pt point");
 }
 
 }  // namespace unidiff

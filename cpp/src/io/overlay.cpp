@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -42,6 +43,29 @@ void drawPoints(cv::Mat3b& image, const Cloud& points_base, const Camera& camera
     cv::circle(image, cv::Point(static_cast<int>(std::lround((*uv)(0))), static_cast<int>(std::lround((*uv)(1)))), radius,
                colour, cv::FILLED, cv::LINE_AA);
   }
+}
+
+void drawGripper(cv::Mat3b& image, const GripperModel& gripper, const Isometry3& T_base_grasp, double width,
+                 const Camera& camera, const cv::Scalar& colour, int thickness) {
+  const Isometry3 T_camera_grasp = camera.T_base_camera.inverse() * T_base_grasp;
+  auto pixel = [&](const Eigen::Vector3d& p_grasp) -> std::optional<cv::Point> {
+    const auto uv = camera.project(T_camera_grasp * p_grasp);
+    if (!uv) return std::nullopt;
+    return cv::Point(static_cast<int>(std::lround((*uv)(0))), static_cast<int>(std::lround((*uv)(1))));
+  };
+  static const int edges[12][2] = {{0, 1}, {1, 3}, {3, 2}, {2, 0}, {4, 5}, {5, 7}, {7, 6}, {6, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  for (const GripperBox& b : gripper.boxes()) {
+    if (b.name == "wrist") continue;
+    const Isometry3 T = gripper.T_grasp_box(b, width);
+    std::optional<cv::Point> corner[8];
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d s((c & 1) ? 0.5 : -0.5, (c & 2) ? 0.5 : -0.5, (c & 4) ? 0.5 : -0.5);
+      corner[c] = pixel(T * Eigen::Vector3d(s.cwiseProduct(b.size)));
+    }
+    for (const auto& e : edges)
+      if (corner[e[0]] && corner[e[1]]) cv::line(image, *corner[e[0]], *corner[e[1]], colour, thickness, cv::LINE_AA);
+  }
+  if (const auto c = pixel(gripper.graspCentre())) cv::circle(image, *c, 3 + thickness, colour, cv::FILLED, cv::LINE_AA);
 }
 
 void writeImageAtomic(const std::filesystem::path& file, const cv::Mat& image) {

@@ -14,8 +14,9 @@ const char* toString(ResultStatus s) {
 Json toJson(const Result& r) {
   Json grasps = Json::array();
   for (const GraspResult& g : r.grasps) {
-    Json joints = Json::object();
+    Json joints = Json::object(), pre = Json::object();
     for (const auto& [name, q] : g.joint_positions) joints[name] = q;
+    for (const auto& [name, q] : g.pregrasp_joint_positions) pre[name] = q;
     grasps.push_back({{"arm", g.arm},
                       {"T_base_grasp", matrix4ToJson(g.T_base_grasp.matrix())},
                       {"T_camera_grasp", matrix4ToJson(g.T_camera_grasp.matrix())},
@@ -23,6 +24,7 @@ Json toJson(const Result& r) {
                       {"open_width", g.open_width},
                       {"energy", g.energy},
                       {"joint_positions", joints},
+                      {"pregrasp_joint_positions", pre},
                       {"part", g.part}});
   }
   Json candidates = Json::object();

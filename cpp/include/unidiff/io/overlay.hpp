@@ -7,6 +7,7 @@
 
 #include "unidiff/io/camera.hpp"
 #include "unidiff/io/scene_cloud.hpp"
+#include "unidiff/robot/gripper.hpp"
 
 namespace unidiff {
 
@@ -15,6 +16,12 @@ cv::Mat3b sceneImage(const SceneScan& scan, const Camera& camera);
 
 /// Projects base-frame points into `image` as dots of `colour` (BGR).
 void drawPoints(cv::Mat3b& image, const Cloud& points_base, const Camera& camera, const cv::Scalar& colour, int radius = 1);
+
+/// Draws the gripper's collision boxes (pads, fingers, palm, hand; not the
+/// wrist) at `T_base_grasp` with the pads `width` apart as projected
+/// wireframes, and its grasp centre as a dot.
+void drawGripper(cv::Mat3b& image, const GripperModel& gripper, const Isometry3& T_base_grasp, double width,
+                 const Camera& camera, const cv::Scalar& colour, int thickness = 2);
 
 /// Writes a PNG whole or not at all (temporary file + rename); InputError naming the file.
 void writeImageAtomic(const std::filesystem::path& file, const cv::Mat& image);

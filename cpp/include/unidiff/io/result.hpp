@@ -21,7 +21,8 @@ struct GraspResult {
   double width = 0;               ///< m, pad gap expected at contact
   double open_width = 0;          ///< m, opening the gripper approaches with
   double energy = 0;
-  std::vector<std::pair<std::string, double>> joint_positions;  ///< rad, by joint name
+  std::vector<std::pair<std::string, double>> joint_positions;  ///< rad, by joint name, at the grasp
+  std::vector<std::pair<std::string, double>> pregrasp_joint_positions;  ///< rad, at the pre-grasp
   int part = 0;                   ///< index of the target region
 };
 

@@ -1,0 +1,57 @@
+#pragma once
+// Single-arm selection, robot-aware: of the sampled grasps (base frame), drop
+// those whose open gripper collides with the scene cloud (table and other
+// objects included), then, in order of increasing E(H, 0, P), the first one
+// that an arm reaches (IK at the grasp and at the pre-grasp, backed off along
+// -z; both arms tried, the one with the larger joint-limit margin kept).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "unidiff/collision/cloud_collider.hpp"
+#include "unidiff/robot/inverse_kinematics.hpp"
+#include "unidiff/robot/kinematics.hpp"
+#include "unidiff/robot/robot_model.hpp"
+
+namespace unidiff {
+
+struct SelectionConfig {
+  int max_ik_candidates = 24;  ///< IK is tried on at most this many collision-free candidates (lowest energy first)
+  IkConfig ik;                 ///< per solve
+};
+
+struct Candidate {
+  Isometry3 T_base_grasp = Isometry3::Identity();
+  double energy = 0;  ///< E(H, 0, P)
+  double width = 0;   ///< expected pad gap at contact (m)
+};
+
+struct ArmSolution {
+  Arm arm = Arm::Left;
+  ArmJoints q_pregrasp = ArmJoints::Zero(), q_grasp = ArmJoints::Zero();
+  double margin = 0;  ///< joint-limit margin at the grasp (jointLimitMargin)
+};
+
+/// The arm that reaches both the grasp and its pre-grasp with the larger
+/// joint-limit margin; nullopt when neither does. The pre-grasp IK starts
+/// from the grasp solution, so the approach is a short joint-space move.
+std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspace& ws, const Isometry3& T_base_grasp,
+                                      double pregrasp_distance, const IkConfig& ik);
+
+struct SingleArmSelection {
+  std::optional<std::size_t> chosen;   ///< index into the candidates
+  std::optional<ArmSolution> solution;
+  long collision_free = 0;             ///< candidates whose open gripper is clear of the scene
+  long ik_tried = 0;                   ///< candidates given to IK
+};
+
+SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, const CloudCollider& scene,
+                                   const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg);
+
+/// Pad gap the gripper closes to on `points` (base frame): the extent along
+/// the grasp y axis of the points in the closing region (between the pads,
+/// within their length and depth), clamped to the gripper's range; the open
+/// width when no point lies there.
+double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp);
+
+}  // namespace unidiff

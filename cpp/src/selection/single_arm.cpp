@@ -1,0 +1,66 @@
+#include "unidiff/selection/single_arm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace unidiff {
+
+std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspace& ws, const Isometry3& T_base_grasp,
+                                      double pregrasp_distance, const IkConfig& ik) {
+  std::optional<ArmSolution> best;
+  const Isometry3 T_pre = T_base_grasp * Isometry3(Eigen::Translation3d(0, 0, -pregrasp_distance));
+  for (Arm arm : {Arm::Left, Arm::Right}) {
+    const IkResult grasp = solveIk(robot, ws, arm, T_base_grasp, ik);
+    if (!grasp.solved()) continue;
+    const IkResult pre = solveIk(robot, ws, arm, T_pre, ik, &grasp.q);
+    if (!pre.solved()) continue;
+    const double margin = std::min(jointLimitMargin(robot, arm, grasp.q), jointLimitMargin(robot, arm, pre.q));
+    if (!best || margin > best->margin) best = ArmSolution{arm, pre.q, grasp.q, margin};
+  }
+  return best;
+}
+
+SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, const CloudCollider& scene,
+                                   const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg) {
+  SingleArmSelection out;
+  std::vector<std::size_t> order(candidates.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return candidates[a].energy < candidates[b].energy; });
+  const double open = scene.model().gripper().widthMax();
+  std::vector<std::size_t> clear;
+  for (std::size_t i : order)
+    if (!scene.collides(candidates[i].T_base_grasp, open)) clear.push_back(i);
+  out.collision_free = static_cast<long>(clear.size());
+  KinematicsWorkspace ws(robot);
+  for (std::size_t i : clear) {
+    if (out.ik_tried >= cfg.max_ik_candidates) break;
+    ++out.ik_tried;
+    if (auto sol = reachGrasp(robot, ws, candidates[i].T_base_grasp, pregrasp_distance, cfg.ik)) {
+      out.chosen = i;
+      out.solution = sol;
+      break;
+    }
+  }
+  return out;
+}
+
+double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp) {
+  const GripperBox* pad = nullptr;
+  for (const GripperBox& b : gripper.boxes())
+    if (b.name == "pad") pad = &b;
+  const double half_open = gripper.widthMax() / 2;
+  const Isometry3 T_grasp_base = T_base_grasp.inverse();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d q = T_grasp_base * p;
+    if (std::abs(q.y()) > half_open) continue;
+    if (pad && (std::abs(q.x()) > pad->size.x() / 2 || std::abs(q.z() - pad->z_centre) > pad->size.z() / 2)) continue;
+    lo = std::min(lo, q.y());
+    hi = std::max(hi, q.y());
+  }
+  if (!(hi >= lo)) return gripper.widthMax();
+  return std::clamp(hi - lo, gripper.widthMin(), gripper.widthMax());
+}
+
+}  // namespace unidiff
