@@ -86,10 +86,15 @@ def supported(cloud: np.ndarray, centres: np.ndarray) -> np.ndarray:
     return d2 < SUPPORT**2
 
 
-def make_example(obj: LabelledObject, view: int, cfg: ModelConfig, grasp_centre_m: np.ndarray,
+def make_example(obj: LabelledObject, view: int | None, cfg: ModelConfig, grasp_centre_m: np.ndarray,
                  rng: np.random.Generator | None, part_share: float = 0.0) -> Example | None:
-    """The example of one view; a part-only cloud with probability part_share (None if that part is not seen)."""
-    pts, part = obj.views[view]
+    """The example of one view (view None: all views together, the whole object); a part-only cloud with
+    probability part_share (None if that part is not seen)."""
+    if view is None:
+        pts = np.concatenate([v[0] for v in obj.views])
+        part = np.concatenate([v[1] for v in obj.views])
+    else:
+        pts, part = obj.views[view]
     if len(pts) < 30:
         return None
     pts = pts.astype(np.float64)

@@ -5,8 +5,9 @@ instances drawn from other seeds than the training data) and its first
 ``--views`` partial views:
 
 * ranking: ROC-AUC of E(H, 0, P) separating the labelled positives from the
-  labelled negatives the view supports (P is the view's cloud, prepared as
-  at run time), per category;
+  labelled negatives, per category, with P the whole object (all its views
+  together) and with P one partial view (the grasps that view supports);
+  P is prepared as at run time;
 * sampling: plain unconstrained Langevin sampling with the C++ runtime
   (``unidiff_bench sample``), the samples labelled by the C++ labeller
   (``unidiff_label --grasps-in``: FCL collision against the mesh, pad
@@ -68,12 +69,17 @@ def evaluate(data: Path, weights: Path, samples: int, views: int, log) -> dict:
     if not folders:
         raise FileNotFoundError(f"no labelled objects under {data}")
     scores = defaultdict(lambda: ([], []))
+    whole = defaultdict(lambda: ([], []))
     sampling = defaultdict(lambda: defaultdict(int))
     t0 = time.monotonic()
     with tempfile.TemporaryDirectory() as tmp_:
         tmp = Path(tmp_)
         for i, folder in enumerate(folders):
             obj = load_object(folder)
+            ex = make_example(obj, None, model.cfg, centre_m, None)
+            e = energies_at_k0(model, ex)
+            whole[obj.category][0].append(e[ex.positive & ex.supported])
+            whole[obj.category][1].append(e[~ex.positive & ex.supported])
             for v in range(min(views, len(obj.views))):
                 ex = make_example(obj, v, model.cfg, centre_m, None)
                 if ex is None:
@@ -88,18 +94,22 @@ def evaluate(data: Path, weights: Path, samples: int, views: int, log) -> dict:
                 el = time.monotonic() - t0
                 log(f"{i + 1}/{len(folders)} objects ({el:.0f} s, eta {el / (i + 1) * (len(folders) - i - 1):.0f} s)")
     report = {}
-    all_pos, all_neg = [], []
+    all_pos, all_neg, w_pos, w_neg = [], [], [], []
     for cat in sorted(scores):
         pos, neg = np.concatenate(scores[cat][0]), np.concatenate(scores[cat][1])
+        wp, wn = np.concatenate(whole[cat][0]), np.concatenate(whole[cat][1])
         all_pos.append(pos)
         all_neg.append(neg)
+        w_pos.append(wp)
+        w_neg.append(wn)
         s = sampling[cat]
-        report[cat] = {"auc": auc(neg, pos), "positives": len(pos), "negatives": len(neg),
+        report[cat] = {"auc_whole": auc(wn, wp), "auc": auc(neg, pos), "positives": len(pos), "negatives": len(neg),
                        "langevin_good": s["good"] / max(1, s["n"]),
                        "langevin_good_best_half": s["good_best_half"] / max(1, s["n_best_half"]),
                        "langevin_collision_free": s["collision_free"] / max(1, s["n"]), "samples": s["n"]}
     tot = {k: sum(sampling[c][k] for c in sampling) for k in ("good", "n", "good_best_half", "n_best_half")}
-    report["all"] = {"auc": auc(np.concatenate(all_neg), np.concatenate(all_pos)),
+    report["all"] = {"auc_whole": auc(np.concatenate(w_neg), np.concatenate(w_pos)),
+                     "auc": auc(np.concatenate(all_neg), np.concatenate(all_pos)),
                      "positives": int(sum(len(p) for p in all_pos)), "negatives": int(sum(len(n) for n in all_neg)),
                      "langevin_good": tot["good"] / max(1, tot["n"]),
                      "langevin_good_best_half": tot["good_best_half"] / max(1, tot["n_best_half"]),
@@ -109,10 +119,12 @@ def evaluate(data: Path, weights: Path, samples: int, views: int, log) -> dict:
 
 
 def print_report(report: dict, file=sys.stdout) -> None:
-    print(f"{'category':<12} {'AUC k=0':>8} {'pos':>6} {'neg':>6} | {'Langevin CF+FC':>14} {'best half':>10} "
+    print(f"{'':<12} {'AUC k=0':>8} {'AUC k=0':>8}")
+    print(f"{'category':<12} {'whole':>8} {'view':>8} {'pos':>6} {'neg':>6} | {'Langevin CF+FC':>14} {'best half':>10} "
           f"{'CF':>6} {'samples':>8}", file=file)
     for cat, r in report.items():
-        print(f"{cat:<12} {r['auc']:>8.3f} {r['positives']:>6} {r['negatives']:>6} | {r['langevin_good']:>14.2f} "
+        print(f"{cat:<12} {r['auc_whole']:>8.3f} {r['auc']:>8.3f} {r['positives']:>6} {r['negatives']:>6} | "
+              f"{r['langevin_good']:>14.2f} "
               f"{r['langevin_good_best_half']:>10.2f} {r['langevin_collision_free']:>6.2f} {r['samples']:>8}", file=file)
     print("targets: AUC >= 0.95, Langevin CF+FC >= 0.90; " + PAPER, file=file)
 

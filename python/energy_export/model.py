@@ -80,9 +80,11 @@ def sigma(k: torch.Tensor | float, cfg: ModelConfig) -> torch.Tensor:
 def gripper_query_points(gripper: dict) -> tuple[np.ndarray, np.ndarray]:
     """Query points and grasp centre in the grasp frame (normalised units), made from the gripper's boxes.
 
-    12 points in the closing region between the pads, 4 outside the fingers
-    (at the widest opening), 1 in the finger gap above the pads, 2 at the
-    palm face and 1 ahead of the fingertips.
+    12 points in the closing region between the pads, 10 along the outsides
+    of the fingers (at the widest opening, from the tips to the knuckles),
+    1 in the finger gap above the pads, 6 across the palm face and 1 ahead of
+    the fingertips: every part of the open gripper that can hit something
+    lies within a query radius of one of them.
     """
     boxes = gripper["collision"]["boxes"]
     pad = next(b for b in boxes if b["name"] == "pad")
@@ -91,6 +93,7 @@ def gripper_query_points(gripper: dict) -> tuple[np.ndarray, np.ndarray]:
     z_top = pad["z_centre"] + pad["size"][2] / 2
     z_bottom = pad["z_centre"] - pad["size"][2] / 2
     half_open = gripper["width_max"] / 2
+    palm_face = palm["z_centre"] + palm["size"][2] / 2
     pts = []
     for x in (-0.5 * half_x, 0.5 * half_x):
         for y in (-0.62 * half_open, 0.0, 0.62 * half_open):
@@ -98,12 +101,12 @@ def gripper_query_points(gripper: dict) -> tuple[np.ndarray, np.ndarray]:
                 pts.append((x, y, z))
     y_out = half_open + pad["size"][1] + 0.006
     for y in (-y_out, y_out):
-        for z in (z_top + 0.5 * (z_bottom - z_top), z_bottom - 0.03):
-            pts.append((0.0, y, z))
-    palm_face = palm["z_centre"] + palm["size"][2] / 2
+        for z in np.linspace(z_top - 0.008, palm_face + 0.008, 5):
+            pts.append((0.0, y, float(z)))
     pts.append((0.0, 0.0, 0.5 * (z_bottom + palm_face)))
-    for y in (-0.45 * half_open, 0.45 * half_open):
-        pts.append((0.0, y, palm_face + 0.006))
+    for y in (-0.8 * half_open, 0.0, 0.8 * half_open):
+        for x in (-0.3 * palm["size"][0], 0.3 * palm["size"][0]):
+            pts.append((x, y, palm_face + 0.006))
     pts.append((0.0, 0.0, z_top + 0.012))
     return np.asarray(pts, np.float32) / SCALE_M, np.asarray(gripper["grasp_centre"], np.float32) / SCALE_M
 

@@ -11,8 +11,8 @@ of labelled negatives (collisions, slips, pads off the object) seen by the
 same view: loss softplus(E_pos - E_neg) over all pairs. The labels come
 from the C++ runtime's collision and force-closure code.
 
-Examples are partial views of the training objects and, a share of the
-time, part-only clouds (named parts and ball-shaped sub-regions) so that
+Examples are partial views of the training objects, the whole object (all
+views together) a share of the time, and, a share of the time, part-only clouds (named parts and ball-shaped sub-regions) so that
 E(H, k, Pt) learns what part guidance gives it. The objects of the
 validation folder (or a held-out share of the training folders) are never
 trained on.
@@ -47,6 +47,7 @@ class TrainConfig:
     rank_grasps: int = 48  # positives and as many negatives per example for the ranking term
     rank_weight: float = 1.0
     part_share: float = 0.3
+    whole_share: float = 0.25  # examples that see the whole object (all views together)
     lr: float = 1e-3
     val_every: int = 250
     val_objects: int = 40
@@ -176,7 +177,8 @@ def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None =
         losses = []
         for _ in range(cfg.objects_per_step):
             obj = objects[rng.integers(len(objects))]
-            ex = make_example(obj, int(rng.integers(len(obj.views))), cfg.model, centre_m, rng, cfg.part_share)
+            view = None if rng.random() < cfg.whole_share else int(rng.integers(len(obj.views)))
+            ex = make_example(obj, view, cfg.model, centre_m, rng, cfg.part_share)
             if ex is None:
                 continue
             ld = dsm_loss(model, ex, cfg.dsm_grasps, rng)

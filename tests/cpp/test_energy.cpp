@@ -94,7 +94,7 @@ float relErr(const PoseTangent& a, const PoseTangent& b) { return (a - b).norm()
 
 TEST(EnergyWeights, ShippedFileLoadsForTheDefaultGripper) {
   const EnergyWeights w = loadEnergyWeights(defaultEnergyWeightsPath(), GripperModel::loadDefault().name());
-  EXPECT_EQ(w.query_points.cols(), 20);
+  EXPECT_EQ(w.query_points.cols(), 30);
   EXPECT_GT(w.head.size(), 0u);
   EXPECT_NEAR(w.info.scale_m, 0.1, 1e-12);
   EXPECT_TRUE(w.info.provenance.contains("steps"));

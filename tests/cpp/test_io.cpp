@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include <opencv2/imgcodecs.hpp>
 #include <pcl/io/ply_io.h>
@@ -74,6 +75,48 @@ TEST(SceneCloud, ColoursOfAnOrganizedCloudBecomeTheSceneImage) {
   const SceneScan s = readSceneCloud(dir / "c.ply");
   ASSERT_EQ(s.colour.rows, 2);
   EXPECT_EQ(s.colour(1, 1), cv::Vec3b(20, 10, 200));  // BGR
+}
+
+TEST(SceneCloud, OnePointPerPixelBinaryPlyReadsTheSameAsThroughPcl) {
+  // The synthetic scenes' layout (the fast reader): obj_info columns and rows,
+  // float x y z and uchar red green blue per pixel, NaN where no return. The
+  // same points written as ASCII go through PCL.
+  TempDir dir;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float xyz[6][3] = {{0.f, 0.f, 0.4f}, {0.01f, 0.f, 0.41f}, {nan, nan, nan},
+                           {0.f, 0.02f, 0.5f}, {0.f, 0.f, 0.f}, {0.03f, 0.02f, 0.6f}};
+  const unsigned char rgb[6][3] = {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}, {10, 11, 12}, {13, 14, 15}, {250, 128, 0}};
+  const std::string header_body =
+      "comment test\nobj_info num_cols 3\nobj_info num_rows 2\nelement vertex 6\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
+  {
+    std::ofstream b(dir / "b.ply", std::ios::binary);
+    b << "ply\nformat binary_little_endian 1.0\n" << header_body;
+    for (int i = 0; i < 6; ++i) {
+      b.write(reinterpret_cast<const char*>(xyz[i]), 12);
+      b.write(reinterpret_cast<const char*>(rgb[i]), 3);
+    }
+    std::ofstream a(dir / "a.ply");
+    a << "ply\nformat ascii 1.0\n" << header_body;
+    for (int i = 0; i < 6; ++i) {
+      a << xyz[i][0] << ' ' << xyz[i][1] << ' ' << xyz[i][2] << ' ' << int(rgb[i][0]) << ' ' << int(rgb[i][1]) << ' '
+        << int(rgb[i][2]) << '\n';
+    }
+  }
+  const SceneScan fast = readSceneCloud(dir / "b.ply");
+  const SceneScan pcl_read = readSceneCloud(dir / "a.ply");
+  for (const SceneScan* s : {&fast, &pcl_read}) {
+    ASSERT_EQ(s->cloud.width, 3u);
+    ASSERT_EQ(s->cloud.height, 2u);
+    EXPECT_TRUE(std::isnan(s->cloud(2, 0).z));
+    EXPECT_TRUE(std::isnan(s->cloud(1, 1).z));  // (0, 0, 0) = no return
+    EXPECT_FLOAT_EQ(s->cloud(2, 1).z, 0.6f);
+    EXPECT_FALSE(s->cloud.is_dense);
+  }
+  ASSERT_EQ(fast.colour.rows, 2);
+  EXPECT_EQ(fast.colour(1, 2), cv::Vec3b(0, 128, 250));  // BGR
+  std::filesystem::resize_file(dir / "b.ply", std::filesystem::file_size(dir / "b.ply") - 5);
+  EXPECT_THROW(readSceneCloud(dir / "b.ply"), InputError);
 }
 
 TEST(SceneCloud, APlyWithoutXyzIsAnError) {

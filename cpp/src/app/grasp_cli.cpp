@@ -111,6 +111,7 @@ void renderPlan(const std::filesystem::path& file, const SceneScan& scan, const 
     drawPoints(img, c, camera, s.on_part ? cv::Scalar(0, 220, 255) : cv::Scalar(160, 160, 160), 3);
   }
   for (const GraspResult& gr : r.grasps) drawGripper(img, gripper, gr.T_base_grasp, gr.open_width, camera, cv::Scalar(255, 0, 255), 2);
+  addInset(img, g.object, camera);
   const std::string legend = g.regions ? "green: object P   red: left region   blue: right region"
                                        : "green: object P   red: target part Pt   dots: sample centres (yellow on Pt)";
   cv::putText(img, legend, cv::Point(20, 40), cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
@@ -170,9 +171,12 @@ int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanne
   StageTimer plan_timer;
   planner.plan(g, in.camera, cfg, o.seed, r, plan_timer, &samples);
   timer.add(plan_timer, "plan.");
-  if (!o.render.empty()) renderPlan(o.render, scan, in.camera, g, r, samples, planner.gripper());
-  timer.mark("write_outputs");
+  if (!o.render.empty()) {
+    renderPlan(o.render, scan, in.camera, g, r, samples, planner.gripper());
+    timer.mark("render");
+  }
   for (const auto& s : timer.stages()) r.timing_ms.push_back(s);
+  r.timing_ms.emplace_back("total", timer.totalMs());
   writeResult(out, r);
 
   if (!o.quiet) {
@@ -188,7 +192,7 @@ int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanne
       std::printf("grasp: %s arm at (%.3f, %.3f, %.3f) m in base, width %.1f mm, energy %.3f\n", gr.arm.c_str(), p.x(), p.y(),
                   p.z(), 1e3 * gr.width, gr.energy);
     }
-    for (const auto& [stage, ms] : timer.stages()) std::printf("  %-28s %8.1f ms\n", stage.c_str(), ms);
+    for (const auto& [stage, ms] : r.timing_ms) std::printf("  %-28s %8.1f ms\n", stage.c_str(), ms);
     std::printf("status: %s%s%s\nwrote %s%s%s\n", toString(r.status), r.reason.empty() ? "" : ": ", r.reason.c_str(), out.string().c_str(),
                 o.render.empty() ? "" : " and ", o.render.c_str());
   }

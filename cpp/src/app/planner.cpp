@@ -31,6 +31,29 @@ std::vector<Eigen::Vector3d> finitePoints(const Cloud& c) {
   return out;
 }
 
+/// The scene points inside the bounding box of every candidate's open
+/// gripper (the boxes' corners, plus a margin): no other point can collide,
+/// and the collider is built on far fewer points.
+Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidates, const GripperModel& gripper) {
+  Eigen::AlignedBox3d box;
+  for (const Candidate& c : candidates) {
+    for (const GripperBox& b : gripper.boxes()) {
+      const Isometry3 T = c.T_base_grasp * gripper.T_grasp_box(b, gripper.widthMax());
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector3d s((k & 1) ? 0.5 : -0.5, (k & 2) ? 0.5 : -0.5, (k & 4) ? 0.5 : -0.5);
+        box.extend(T * Eigen::Vector3d(s.cwiseProduct(b.size)));
+      }
+    }
+  }
+  Cloud out;
+  if (box.isEmpty()) return out;
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(0.01);
+  const Eigen::AlignedBox3d grown(box.min() - margin, box.max() + margin);
+  for (const auto& p : scene.points)
+    if (grown.contains(Eigen::Vector3d(p.x, p.y, p.z))) out.push_back(p);
+  return out;
+}
+
 }  // namespace
 
 GraspPlanner::GraspPlanner(const std::filesystem::path& weights)
@@ -67,7 +90,7 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
     if (cfg.method == GraspMethod::Filter && !all[i].on_part) continue;
     candidates.push_back({all[i].T_base_grasp, all[i].energy, 0.0});
   }
-  const CloudCollider scene(collision_model_, g.scene, cfg.collision);
+  const CloudCollider scene(collision_model_, cropToGrippers(g.scene, candidates, gripper()), cfg.collision);
   timer.mark("scene_collider");
   const SingleArmSelection sel = selectSingleArm(candidates, scene, robot_, gripper().pregraspDistance(), cfg.selection);
   timer.mark("selection");

@@ -68,6 +68,34 @@ void drawGripper(cv::Mat3b& image, const GripperModel& gripper, const Isometry3&
   if (const auto c = pixel(gripper.graspCentre())) cv::circle(image, *c, 3 + thickness, colour, cv::FILLED, cv::LINE_AA);
 }
 
+void addInset(cv::Mat3b& image, const Cloud& points_base, const Camera& camera, double margin, int size) {
+  const Isometry3 T_camera_base = camera.T_base_camera.inverse();
+  double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
+  for (const auto& p : points_base.points) {
+    const auto uv = camera.project(T_camera_base * Eigen::Vector3d(p.x, p.y, p.z));
+    if (!uv) continue;
+    u0 = std::min(u0, (*uv)(0));
+    u1 = std::max(u1, (*uv)(0));
+    v0 = std::min(v0, (*uv)(1));
+    v1 = std::max(v1, (*uv)(1));
+  }
+  if (!(u1 > u0 && v1 > v0)) return;
+  const double side = std::max(u1 - u0, v1 - v0) * (1.0 + margin);
+  const double cu = 0.5 * (u0 + u1), cv_ = 0.5 * (v0 + v1);
+  cv::Rect roi(static_cast<int>(cu - side / 2), static_cast<int>(cv_ - side / 2), static_cast<int>(side), static_cast<int>(side));
+  roi &= cv::Rect(0, 0, image.cols, image.rows);
+  size = std::min({size, image.rows - 20, image.cols - 20});
+  if (roi.width < 4 || roi.height < 4 || size < 16) return;
+  cv::Mat3b zoom;
+  const double scale = static_cast<double>(size) / std::max(roi.width, roi.height);
+  if (scale <= 1.0) return;  // the object already fills the image
+  cv::resize(image(roi), zoom, cv::Size(), scale, scale, cv::INTER_LINEAR);
+  const cv::Rect dst(10, image.rows - 10 - zoom.rows, zoom.cols, zoom.rows);
+  zoom.copyTo(image(dst));
+  cv::rectangle(image, dst, cv::Scalar(255, 255, 255), 2);
+  cv::rectangle(image, roi, cv::Scalar(255, 255, 255), 1);
+}
+
 void writeImageAtomic(const std::filesystem::path& file, const cv::Mat& image) {
   writeAtomically(file, [&](const std::filesystem::path& tmp) { return cv::imwrite(tmp.string(), image); });
 }

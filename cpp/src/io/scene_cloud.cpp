@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <cstring>
 #include <limits>
+#include <optional>
+#include <vector>
 #include <string>
 
 #include <pcl/PCLPointCloud2.h>
@@ -23,63 +26,146 @@ bool hasField(const pcl::PCLPointCloud2& blob, const std::string& name) {
   return false;
 }
 
-/// The header's declared vertex count, and whether the body is big enough for
-/// it (PCL does not always notice a truncated binary body).
-void checkHeader(const std::filesystem::path& file, const std::string& name) {
+/// What the PLY header says about the vertices.
+struct PlyLayout {
+  std::string format;             ///< "ascii", "binary_little_endian", ...
+  long long vertices = -1;
+  long long bytes_per_vertex = 0;  ///< when fixed_size
+  bool fixed_size = true;          ///< only scalar properties of known types
+  int elements = 0;                ///< element declarations (PCL's organized files add range_grid, camera)
+  long long cols = 0, rows = 0;    ///< obj_info num_cols / num_rows (organized), 0 if absent
+  std::streamoff body_start = 0;
+  struct Property {
+    std::string name, type;
+    int offset = 0;
+  };
+  std::vector<Property> properties;
+  const Property* find(const std::string& name) const {
+    for (const auto& p : properties)
+      if (p.name == name) return &p;
+    return nullptr;
+  }
+};
+
+int typeSize(const std::string& type) {
+  if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
+  if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+  if (type == "int" || type == "uint" || type == "float" || type == "int32" || type == "uint32" || type == "float32") return 4;
+  if (type == "double" || type == "float64") return 8;
+  return 0;
+}
+
+/// Parses the header and checks that a binary body is big enough for the
+/// declared vertices (PCL does not always notice a truncated binary body).
+PlyLayout readHeader(const std::filesystem::path& file, const std::string& name) {
   std::ifstream in(file, std::ios::binary);
   std::string line;
   std::getline(in, line);
   if (line.rfind("ply", 0) != 0) throw InputError(name, "not a PLY file (no 'ply' magic line)");
-  long long vertices = -1;
-  std::string format;
-  long long bytes_per_vertex = 0;
+  PlyLayout L;
   bool in_vertex = false;
-  bool fixed_size = true;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.rfind("format", 0) == 0) format = line;
+    if (line.rfind("format", 0) == 0) L.format = line.size() > 7 ? line.substr(7, line.find(' ', 7) - 7) : "";
+    if (line.rfind("obj_info num_cols", 0) == 0) L.cols = std::atoll(line.c_str() + 17);
+    if (line.rfind("obj_info num_rows", 0) == 0) L.rows = std::atoll(line.c_str() + 17);
     if (line.rfind("element", 0) == 0) {
+      ++L.elements;
       in_vertex = line.rfind("element vertex", 0) == 0;
       if (in_vertex) {
         try {
-          vertices = std::stoll(line.substr(15));
+          L.vertices = std::stoll(line.substr(15));
         } catch (...) {
           throw InputError(name, "corrupt PLY header: bad vertex count");
         }
       }
     }
     if (in_vertex && line.rfind("property", 0) == 0) {
-      if (line.rfind("property list", 0) == 0) fixed_size = false;
-      const std::string type = line.substr(9, line.find(' ', 9) - 9);
-      if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") bytes_per_vertex += 1;
-      else if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") bytes_per_vertex += 2;
-      else if (type == "int" || type == "uint" || type == "float" || type == "int32" || type == "uint32" || type == "float32") bytes_per_vertex += 4;
-      else if (type == "double" || type == "float64") bytes_per_vertex += 8;
-      else fixed_size = false;
+      if (line.rfind("property list", 0) == 0) {
+        L.fixed_size = false;
+        continue;
+      }
+      const std::size_t a = 9, b = line.find(' ', a);
+      const std::string type = line.substr(a, b - a);
+      const int size = typeSize(type);
+      if (size == 0 || b == std::string::npos) {
+        L.fixed_size = false;
+        continue;
+      }
+      L.properties.push_back({line.substr(b + 1), type, static_cast<int>(L.bytes_per_vertex)});
+      L.bytes_per_vertex += size;
     }
     if (line == "end_header") break;
   }
   if (line != "end_header") throw InputError(name, "corrupt PLY header: no end_header");
-  if (vertices < 0) throw InputError(name, "corrupt PLY header: no vertex element");
-  if (vertices == 0) throw InputError(name, "the PLY has zero vertices");
-  if (format.find("binary") != std::string::npos && fixed_size) {
-    const auto body_start = static_cast<long long>(in.tellg());
+  if (L.vertices < 0) throw InputError(name, "corrupt PLY header: no vertex element");
+  if (L.vertices == 0) throw InputError(name, "the PLY has zero vertices");
+  L.body_start = in.tellg();
+  if (L.format.find("binary") != std::string::npos && L.fixed_size) {
     const auto size = static_cast<long long>(std::filesystem::file_size(file));
-    if (size - body_start < vertices * bytes_per_vertex) {
-      throw InputError(name, "truncated PLY: header declares " + std::to_string(vertices) + " vertices but the body holds " +
-                                 std::to_string((size - body_start) / std::max(1LL, bytes_per_vertex)));
+    if (size - L.body_start < L.vertices * L.bytes_per_vertex) {
+      throw InputError(name, "truncated PLY: header declares " + std::to_string(L.vertices) + " vertices but the body holds " +
+                                 std::to_string((size - L.body_start) / std::max(1LL, L.bytes_per_vertex)));
     }
   }
+  return L;
 }
 
-}  // namespace
+float readScalar(const char* p, const std::string& type) {
+  if (type == "float" || type == "float32") {
+    float v;
+    std::memcpy(&v, p, 4);
+    return v;
+  }
+  double v;
+  std::memcpy(&v, p, 8);
+  return static_cast<float>(v);
+}
 
-SceneScan readSceneCloud(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(name, "file not found");
-  checkHeader(file, name);
+/// Binary little-endian PLY with one element, the vertices, one per pixel
+/// when organized, with float or double x, y, z (and optionally uchar red,
+/// green, blue), as the synthetic scenes and most RGB-D exporters write it:
+/// read directly, about five times faster than through PCL. nullopt for any
+/// other kind (PCL's organized files keep only valid vertices and map pixels
+/// through a range_grid element: those go through PCL).
+std::optional<SceneScan> readBinaryFast(const std::filesystem::path& file, const PlyLayout& L) {
+  if (L.format != "binary_little_endian" || !L.fixed_size || L.elements != 1) return std::nullopt;
+  const PlyLayout::Property* xyz[3] = {L.find("x"), L.find("y"), L.find("z")};
+  for (const auto* p : xyz)
+    if (!p || (p->type != "float" && p->type != "float32" && p->type != "double" && p->type != "float64")) return std::nullopt;
+  const PlyLayout::Property* rgb[3] = {L.find("red"), L.find("green"), L.find("blue")};
+  bool colour = true;
+  for (const auto* p : rgb) colour = colour && p && (p->type == "uchar" || p->type == "uint8");
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(L.body_start);
+  std::vector<char> body(static_cast<std::size_t>(L.vertices * L.bytes_per_vertex));
+  if (!in.read(body.data(), static_cast<std::streamsize>(body.size()))) return std::nullopt;
+  SceneScan scan;
+  Cloud& cloud = scan.cloud;
+  const bool organized = L.cols > 0 && L.rows > 0 && L.cols * L.rows == L.vertices;
+  cloud.resize(static_cast<std::size_t>(L.vertices));
+  if (organized) {
+    cloud.width = static_cast<std::uint32_t>(L.cols);
+    cloud.height = static_cast<std::uint32_t>(L.rows);
+  }
+  if (organized && colour) scan.colour = cv::Mat3b(static_cast<int>(L.rows), static_cast<int>(L.cols));
+  for (long long i = 0; i < L.vertices; ++i) {
+    const char* v = body.data() + i * L.bytes_per_vertex;
+    pcl::PointXYZ& p = cloud.points[static_cast<std::size_t>(i)];
+    p.x = readScalar(v + xyz[0]->offset, xyz[0]->type);
+    p.y = readScalar(v + xyz[1]->offset, xyz[1]->type);
+    p.z = readScalar(v + xyz[2]->offset, xyz[2]->type);
+    if (!scan.colour.empty()) {
+      auto* px = reinterpret_cast<const unsigned char*>(v);
+      scan.colour(static_cast<int>(i / L.cols), static_cast<int>(i % L.cols)) =
+          cv::Vec3b(px[rgb[2]->offset], px[rgb[1]->offset], px[rgb[0]->offset]);
+    }
+  }
+  return scan;
+}
 
+/// Any PLY PCL reads (ascii, big endian, other layouts).
+SceneScan readWithPcl(const std::string& name) {
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);  // our errors, one line, not PCL's
   pcl::PLYReader reader;
   pcl::PCLPointCloud2 blob;
@@ -88,10 +174,9 @@ SceneScan readSceneCloud(const std::filesystem::path& file) {
     throw InputError(name, "PLY vertices have no x, y, z properties");
   }
   if (static_cast<std::size_t>(blob.width) * blob.height == 0) throw InputError(name, "the PLY has zero vertices");
-
   SceneScan scan;
-  Cloud& cloud = scan.cloud;
-  pcl::fromPCLPointCloud2(blob, cloud);
+  pcl::fromPCLPointCloud2(blob, scan.cloud);
+  const Cloud& cloud = scan.cloud;
   if (cloud.height > 1 && (hasField(blob, "rgb") || hasField(blob, "rgba"))) {
     pcl::PointCloud<pcl::PointXYZRGB> coloured;
     pcl::fromPCLPointCloud2(blob, coloured);
@@ -101,6 +186,19 @@ SceneScan readSceneCloud(const std::filesystem::path& file) {
       scan.colour(static_cast<int>(i / cloud.width), static_cast<int>(i % cloud.width)) = cv::Vec3b(p.b, p.g, p.r);
     }
   }
+  return scan;
+}
+
+}  // namespace
+
+SceneScan readSceneCloud(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(name, "file not found");
+  const PlyLayout layout = readHeader(file, name);
+  std::optional<SceneScan> fast = readBinaryFast(file, layout);
+  SceneScan scan = fast ? std::move(*fast) : readWithPcl(name);
+  Cloud& cloud = scan.cloud;
   if (cloud.empty()) throw InputError(name, "the PLY has zero vertices");
   constexpr float nan = std::numeric_limits<float>::quiet_NaN();
   bool dense = true;

@@ -19,8 +19,11 @@ class StageTimer {
   }
   /// Restarts the clock without recording (time spent outside any stage).
   void skip() { last_ = Clock::now(); }
+  /// Appends the stages another timer measured meanwhile (they cover the time
+  /// since this timer's last mark) and restarts the clock.
   void add(const StageTimer& other, const std::string& prefix = "") {
     for (const auto& [n, ms] : other.stages_) stages_.emplace_back(prefix + n, ms);
+    last_ = Clock::now();
   }
   const std::vector<std::pair<std::string, double>>& stages() const { return stages_; }
   double totalMs() const {

@@ -23,6 +23,11 @@ void drawPoints(cv::Mat3b& image, const Cloud& points_base, const Camera& camera
 void drawGripper(cv::Mat3b& image, const GripperModel& gripper, const Isometry3& T_base_grasp, double width,
                  const Camera& camera, const cv::Scalar& colour, int thickness = 2);
 
+/// Copies the region around `points_base` (their projected bounding box,
+/// enlarged by `margin` of its size), magnified, into the image's lower-left
+/// corner with a frame: a close-up of the object next to the whole scene.
+void addInset(cv::Mat3b& image, const Cloud& points_base, const Camera& camera, double margin = 0.6, int size = 400);
+
 /// Writes a PNG whole or not at all (temporary file + rename); InputError naming the file.
 void writeImageAtomic(const std::filesystem::path& file, const cv::Mat& image);
 

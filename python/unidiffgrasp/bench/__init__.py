@@ -1,0 +1,1 @@
+"""Benchmarks that judge the planner on procedural scenes with ground truth."""
