@@ -13,54 +13,65 @@
 namespace unidiff {
 
 /// Buffers of one thread, sized once for the model (and grown only when a
-/// larger cloud arrives), so that evaluating a pose allocates nothing.
+/// larger cloud arrives), so that evaluating poses allocates nothing.
 struct GraspEnergy::Workspace {
-  Workspace(const EnergyWeights& w, long max_cols) {
+  Workspace(const EnergyWeights& w, long columns_per_pose, long block)
+      : max_cols(columns_per_pose), queries(w.query_points.cols()) {
     const long h1 = w.point1.W.rows(), c = w.point2.W.rows();
     D.resize(3, max_cols);
+    dD.resize(3, max_cols);
     s.resize(max_cols);
     wk.resize(max_cols);
     kernel_grad.resize(max_cols);
-    query_of.resize(max_cols);
     A1.resize(h1, max_cols);
     sig1.resize(h1, max_cols);
     S1.resize(h1, max_cols);
+    dS1.resize(h1, max_cols);
     A2.resize(c, max_cols);
     sig2.resize(c, max_cols);
     Hh.resize(c, max_cols);
     dH.resize(c, max_cols);
-    dS1.resize(h1, max_cols);
-    dD.resize(3, max_cols);
-    q.resize(3, w.query_points.cols());
-    d_cut.resize(3, w.query_points.cols());
-    rho.resize(w.query_points.cols());
-    drho.resize(w.query_points.cols());
-    begin.resize(w.query_points.cols() + 1);
-    x0.resize(w.head.front().W.cols());
+    q.resize(3, queries);
+    d_cut.resize(3, queries);
+    rho.resize(queries);
+    drho.resize(queries);
+    nb_point.resize(static_cast<std::size_t>(block * max_cols));
+    nb_query.resize(static_cast<std::size_t>(block * max_cols));
+    nb_count.resize(static_cast<std::size_t>(block));
+    cut_point.resize(static_cast<std::size_t>(block * queries));
+    nearest.resize(static_cast<std::size_t>(block));
+    far.resize(block);
+    X0.resize(w.head.front().W.cols(), block);
+    dX0.resize(X0.rows(), block);
     for (const DenseLayer& l : w.head) {
-      z.emplace_back(l.W.rows());
-      sz.emplace_back(l.W.rows());
-      x.emplace_back(l.W.rows());
-      dz.emplace_back(l.W.rows());
+      Z.emplace_back(l.W.rows(), block);
+      SZ.emplace_back(l.W.rows(), block);
+      X.emplace_back(l.W.rows(), block);
+      dZ.emplace_back(l.W.rows(), block);
     }
-    dx0.resize(x0.size());
   }
   void reserveCloud(long n) {
     if (d2.size() < n) {
       d2.resize(n);
-      cand.resize(n);
+      cand.resize(static_cast<std::size_t>(n));
     }
   }
 
+  long max_cols, queries;
+  // One pose: neighbour offsets and the point MLP on them.
   Eigen::Matrix3Xf D, dD, q;
   Eigen::Matrix3Xf d_cut;        ///< per query: the (K+1)-th nearest point, grasp frame / r
   Eigen::ArrayXf rho, drho;      ///< per query: r^2 / r_i^2 (1 without a cut) and dE/drho
   Eigen::ArrayXf s, wk, kernel_grad, d2;
-  std::vector<int> query_of, cand, begin;
-  Eigen::MatrixXf A1, sig1, S1, A2, sig2, Hh, dH, dS1;
-  Eigen::VectorXf x0, dx0;
-  std::vector<Eigen::VectorXf> z, sz, x, dz;
-  long columns = 0;  ///< neighbour columns processed (statistics)  // head: pre-activation, its sigmoid, output, gradient
+  std::vector<int> cand;
+  Eigen::MatrixXf A1, sig1, S1, dS1, A2, sig2, Hh, dH;
+  // Each pose of a block: its neighbours (cloud index, query index), cut points, nearest point to the centre.
+  std::vector<int> nb_point, nb_query, nb_count, cut_point, nearest;
+  Eigen::ArrayXf far;  ///< far-field energy per pose
+  // The head over a block: input, pre-activations, their sigmoids, outputs, gradients.
+  Eigen::MatrixXf X0, dX0;
+  std::vector<Eigen::MatrixXf> Z, SZ, X, dZ;
+  long columns = 0;  ///< neighbour columns processed (statistics)
 };
 
 GraspPose applyTangent(const GraspPose& H, const PoseTangent& phi) {
@@ -85,12 +96,6 @@ long GraspEnergy::neighbourColumns() const {
   return n;
 }
 
-GraspEnergy::Workspace& GraspEnergy::workspace(int thread, long cloud_points) const {
-  Workspace& ws = *workspaces_[static_cast<std::size_t>(thread)];
-  ws.reserveCloud(cloud_points);
-  return ws;
-}
-
 void GraspEnergy::evaluate(const EnergyCloud& cloud, const std::vector<GraspPose>& poses, float k,
                            std::vector<float>& energies, std::vector<PoseTangent>* gradients) const {
   evaluate(cloud, poses, std::vector<float>(poses.size(), k), energies, gradients);
@@ -105,19 +110,24 @@ void GraspEnergy::evaluate(const EnergyCloud& cloud, const std::vector<GraspPose
   threads = omp_get_max_threads();
 #endif
   const long max_cols = w_.query_points.cols() * w_.info.neighbours;
-  while (static_cast<int>(workspaces_.size()) < threads) workspaces_.push_back(std::make_unique<Workspace>(w_, max_cols));
+  while (static_cast<int>(workspaces_.size()) < threads) {
+    workspaces_.push_back(std::make_unique<Workspace>(w_, max_cols, kBlock));
+  }
   for (auto& ws : workspaces_) ws->reserveCloud(cloud.size());
   energies.resize(poses.size());
   if (gradients) gradients->resize(poses.size());
   const long n = static_cast<long>(poses.size());
+  const long blocks = (n + kBlock - 1) / kBlock;
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (long i = 0; i < n; ++i) {
+  for (long blk = 0; blk < blocks; ++blk) {
     int thread = 0;
 #ifdef _OPENMP
     thread = omp_get_thread_num();
 #endif
-    const std::size_t u = static_cast<std::size_t>(i);
-    energies[u] = evaluateOne(cloud, poses[u], k[u], workspace(thread, cloud.size()), gradients ? &(*gradients)[u] : nullptr);
+    const long first = blk * kBlock, count = std::min(kBlock, n - first);
+    const std::size_t f = static_cast<std::size_t>(first);
+    evaluateBlock(cloud, poses.data() + f, k.data() + f, count, *workspaces_[static_cast<std::size_t>(thread)],
+                  energies.data() + f, gradients ? gradients->data() + f : nullptr);
   }
 }
 
@@ -129,150 +139,189 @@ void silu(const Eigen::MatrixXf& a, Eigen::MatrixXf& sig, Eigen::MatrixXf& out, 
   out.leftCols(cols).array() = a.leftCols(cols).array() * sig.leftCols(cols).array();
 }
 
-Eigen::Vector3f cross(const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.cross(b); }
+/// d = d * silu'(a) with sig = sigmoid(a), over the first `cols` columns.
+void siluBackward(Eigen::MatrixXf& d, const Eigen::MatrixXf& a, const Eigen::MatrixXf& sig, long cols) {
+  d.leftCols(cols).array() *= sig.leftCols(cols).array() * (1.0f + a.leftCols(cols).array() * (1.0f - sig.leftCols(cols).array()));
+}
 
 }  // namespace
 
-float GraspEnergy::evaluateOne(const EnergyCloud& cloud, const GraspPose& H, float k, Workspace& ws,
-                               PoseTangent* grad) const {
-  const EnergyModelInfo& info = w_.info;
+void GraspEnergy::findNeighbours(const EnergyCloud& cloud, const GraspPose& H, Workspace& ws, long slot) const {
   const Eigen::Matrix3Xf& P = cloud.points();
-  const long N = P.cols();
-  const long Q = w_.query_points.cols();
-  const long K = info.neighbours;
-  const long C = w_.point2.W.rows();
-  const float r = info.radius, r2 = r * r;
-  const float invK = 1.0f / static_cast<float>(K);
-
-  // 1. Query points and their neighbours within the radius (the K nearest).
+  const long N = P.cols(), Q = ws.queries, K = w_.info.neighbours;
+  const float r2 = w_.info.radius * w_.info.radius;
   ws.q.noalias() = H.R * w_.query_points;
   ws.q.colwise() += H.t;
-  long M = 0;
+  int* nb_point = ws.nb_point.data() + slot * ws.max_cols;
+  int* nb_query = ws.nb_query.data() + slot * ws.max_cols;
+  int M = 0;
   for (long i = 0; i < Q; ++i) {
-    ws.begin[static_cast<std::size_t>(i)] = static_cast<int>(M);
     ws.d2.head(N) = (P.colwise() - ws.q.col(i)).colwise().squaredNorm().transpose().array();
     int nc = 0;
     for (long j = 0; j < N; ++j)
       if (ws.d2[j] < r2) ws.cand[static_cast<std::size_t>(nc++)] = static_cast<int>(j);
-    ws.rho[i] = 1.0f;
+    int& cut = ws.cut_point[static_cast<std::size_t>(slot * Q + i)];
+    cut = -1;
     if (nc > K) {  // the kernel ends at the (K+1)-th nearest point
       std::nth_element(ws.cand.begin(), ws.cand.begin() + K, ws.cand.begin() + nc,
                        [&](int a, int b) { return ws.d2[a] < ws.d2[b]; });
-      ws.d_cut.col(i) = H.R.transpose() * (P.col(ws.cand[static_cast<std::size_t>(K)]) - ws.q.col(i)) / r;
-      ws.rho[i] = 1.0f / ws.d_cut.col(i).squaredNorm();
+      cut = ws.cand[static_cast<std::size_t>(K)];
       nc = static_cast<int>(K);
     }
     for (int c = 0; c < nc; ++c) {
-      const int j = ws.cand[static_cast<std::size_t>(c)];
-      ws.D.col(M) = H.R.transpose() * (P.col(j) - ws.q.col(i)) / r;
-      ws.query_of[static_cast<std::size_t>(M)] = static_cast<int>(i);
+      nb_point[M] = ws.cand[static_cast<std::size_t>(c)];
+      nb_query[M] = static_cast<int>(i);
       ++M;
     }
   }
-  ws.begin[static_cast<std::size_t>(Q)] = static_cast<int>(M);
+  ws.nb_count[static_cast<std::size_t>(slot)] = M;
   ws.columns += M;
-  for (long m = 0; m < M; ++m) ws.s[m] = ws.D.col(m).squaredNorm() * ws.rho[ws.query_of[static_cast<std::size_t>(m)]];
-  ws.wk.head(M) = (1.0f - ws.s.head(M)).max(0.0f).square();
+  const Eigen::Vector3f c = H.R * w_.grasp_centre + H.t;
+  long nearest = 0;
+  ws.d2.head(N) = (P.colwise() - c).colwise().squaredNorm().transpose().array();
+  ws.d2.head(N).minCoeff(&nearest);
+  ws.nearest[static_cast<std::size_t>(slot)] = static_cast<int>(nearest);
+}
 
-  // 2. Shared point MLP on every neighbour, pooled per query.
+long GraspEnergy::pointFeatures(const EnergyCloud& cloud, const GraspPose& H, Workspace& ws, long slot) const {
+  const Eigen::Matrix3Xf& P = cloud.points();
+  const long Q = ws.queries;
+  const float r = w_.info.radius;
+  const long M = ws.nb_count[static_cast<std::size_t>(slot)];
+  const int* nb_point = ws.nb_point.data() + slot * ws.max_cols;
+  const int* nb_query = ws.nb_query.data() + slot * ws.max_cols;
+  ws.q.noalias() = H.R * w_.query_points;
+  ws.q.colwise() += H.t;
+  for (long i = 0; i < Q; ++i) {
+    const int cut = ws.cut_point[static_cast<std::size_t>(slot * Q + i)];
+    ws.rho[i] = 1.0f;
+    if (cut >= 0) {
+      ws.d_cut.col(i) = H.R.transpose() * (P.col(cut) - ws.q.col(i)) / r;
+      ws.rho[i] = 1.0f / ws.d_cut.col(i).squaredNorm();
+    }
+  }
+  for (long m = 0; m < M; ++m) {
+    ws.D.col(m) = H.R.transpose() * (P.col(nb_point[m]) - ws.q.col(nb_query[m])) / r;
+    ws.s[m] = ws.D.col(m).squaredNorm() * ws.rho[nb_query[m]];
+  }
+  ws.wk.head(M) = (1.0f - ws.s.head(M)).max(0.0f).square();
   ws.A1.leftCols(M).noalias() = w_.point1.W * ws.D.leftCols(M);
   ws.A1.leftCols(M).colwise() += w_.point1.b;
   silu(ws.A1, ws.sig1, ws.S1, M);
   ws.A2.leftCols(M).noalias() = w_.point2.W * ws.S1.leftCols(M);
   ws.A2.leftCols(M).colwise() += w_.point2.b;
   silu(ws.A2, ws.sig2, ws.Hh, M);
-  for (long i = 0; i < Q; ++i) {
-    const long b = ws.begin[static_cast<std::size_t>(i)], e = ws.begin[static_cast<std::size_t>(i + 1)];
-    auto f = ws.x0.segment(i * (C + 1), C);
-    if (e > b) {
-      f.noalias() = ws.Hh.middleCols(b, e - b) * ws.wk.segment(b, e - b).matrix();
-      f *= invK;
-      ws.x0[i * (C + 1) + C] = ws.wk.segment(b, e - b).sum() * invK;
-    } else {
-      f.setZero();
-      ws.x0[i * (C + 1) + C] = 0.0f;
+  return M;
+}
+
+void GraspEnergy::evaluateBlock(const EnergyCloud& cloud, const GraspPose* poses, const float* k, long count,
+                                Workspace& ws, float* energies, PoseTangent* grads) const {
+  const EnergyModelInfo& info = w_.info;
+  const Eigen::Matrix3Xf& P = cloud.points();
+  const long Q = ws.queries, C = w_.point2.W.rows(), F = info.time_frequencies;
+  const float invK = 1.0f / static_cast<float>(info.neighbours);
+
+  // 1. Per pose: neighbours, point MLP, pooled query features and noise embedding; the far-field term.
+  for (long b = 0; b < count; ++b) {
+    const GraspPose& H = poses[b];
+    findNeighbours(cloud, H, ws, b);
+    const long M = pointFeatures(cloud, H, ws, b);
+    const int* nb_query = ws.nb_query.data() + b * ws.max_cols;
+    auto x0 = ws.X0.col(b);
+    x0.head(Q * (C + 1)).setZero();
+    for (long m = 0; m < M; ++m) {
+      const long i = nb_query[m];
+      x0.segment(i * (C + 1), C) += ws.wk[m] * ws.Hh.col(m);
+      x0[i * (C + 1) + C] += ws.wk[m];
     }
-  }
-  const long F = info.time_frequencies;
-  for (long m = 0; m < F; ++m) {
-    const float a = k * static_cast<float>(M_PI * std::ldexp(1.0, static_cast<int>(m)));
-    ws.x0[Q * (C + 1) + m] = std::sin(a);
-    ws.x0[Q * (C + 1) + F + m] = std::cos(a);
+    x0.head(Q * (C + 1)) *= invK;
+    for (long f = 0; f < F; ++f) {
+      const float a = k[b] * static_cast<float>(M_PI * std::ldexp(1.0, static_cast<int>(f)));
+      x0[Q * (C + 1) + f] = std::sin(a);
+      x0[Q * (C + 1) + F + f] = std::cos(a);
+    }
+    const Eigen::Vector3f c = H.R * w_.grasp_centre + H.t;
+    const float dist = (c - P.col(ws.nearest[static_cast<std::size_t>(b)])).norm();
+    const float sig = info.sigma(k[b]);
+    const float excess = std::max(0.0f, dist - info.far_radius);
+    ws.far[b] = excess * excess / (2.0f * sig * sig);
   }
 
-  // 3. Head.
+  // 2. The head over the block, as matrix-matrix products.
   const std::size_t L = w_.head.size();
   for (std::size_t l = 0; l < L; ++l) {
-    const Eigen::VectorXf& in = l == 0 ? ws.x0 : ws.x[l - 1];
-    ws.z[l].noalias() = w_.head[l].W * in;
-    ws.z[l] += w_.head[l].b;
-    ws.sz[l].array() = 1.0f / (1.0f + (-ws.z[l].array()).exp());
-    ws.x[l].array() = ws.z[l].array() * ws.sz[l].array();
+    const Eigen::MatrixXf& in = l == 0 ? ws.X0 : ws.X[l - 1];
+    ws.Z[l].leftCols(count).noalias() = w_.head[l].W * in.leftCols(count);
+    ws.Z[l].leftCols(count).colwise() += w_.head[l].b;
+    silu(ws.Z[l], ws.SZ[l], ws.X[l], count);
   }
-  float E = w_.out.W.row(0).dot(ws.x[L - 1]) + w_.out.b[0];
+  for (long b = 0; b < count; ++b) energies[b] = w_.out.W.row(0).dot(ws.X[L - 1].col(b)) + w_.out.b[0] + ws.far[b];
+  if (grads == nullptr) return;
 
-  // 4. Far-field term from the nearest point to the grasp centre.
-  const Eigen::Vector3f c = H.R * w_.grasp_centre + H.t;
-  long nearest = 0;
-  ws.d2.head(N) = (P.colwise() - c).colwise().squaredNorm().transpose().array();
-  ws.d2.head(N).minCoeff(&nearest);
-  const Eigen::Vector3f to_c = c - P.col(nearest);
-  const float dist = to_c.norm();
-  const float sig = info.sigma(k);
-  const float excess = std::max(0.0f, dist - info.far_radius);
-  E += excess * excess / (2.0f * sig * sig);
-  if (grad == nullptr) return E;
-
-  // 5. Backward: head, pooling, point MLP, kernel weights, then the pose.
-  ws.dz[L - 1] = w_.out.W.row(0).transpose();
+  // 3. Backward through the head, then per pose through pooling, point MLP and kernel to the pose.
+  for (long b = 0; b < count; ++b) ws.dZ[L - 1].col(b) = w_.out.W.row(0).transpose();
   for (std::size_t l = L; l-- > 0;) {
-    Eigen::VectorXf& dz = ws.dz[l];  // holds dE/dx_l on entry
-    dz.array() *= ws.sz[l].array() * (1.0f + ws.z[l].array() * (1.0f - ws.sz[l].array()));
-    if (l > 0) {
-      ws.dz[l - 1].noalias() = w_.head[l].W.transpose() * dz;
-    } else {
-      ws.dx0.noalias() = w_.head[0].W.transpose() * dz;
+    siluBackward(ws.dZ[l], ws.Z[l], ws.SZ[l], count);  // dE/dX_l -> dE/dZ_l
+    Eigen::MatrixXf& below = l > 0 ? ws.dZ[l - 1] : ws.dX0;
+    below.leftCols(count).noalias() = w_.head[l].W.transpose() * ws.dZ[l].leftCols(count);
+  }
+  for (long b = 0; b < count; ++b) {
+    pointFeatures(cloud, poses[b], ws, b);  // recomputed: cheaper than keeping every pose's activations
+    poseGradient(cloud, poses[b], ws, b, grads[b]);
+    const GraspPose& H = poses[b];
+    const Eigen::Vector3f c = H.R * w_.grasp_centre + H.t;
+    const Eigen::Vector3f to_c = c - P.col(ws.nearest[static_cast<std::size_t>(b)]);
+    const float dist = to_c.norm();
+    const float excess = std::max(0.0f, dist - info.far_radius);
+    if (excess > 0.0f) {
+      const float sig = info.sigma(k[b]);
+      const Eigen::Vector3f dc = (excess / (sig * sig)) * to_c / dist;
+      grads[b].head<3>() += dc;
+      grads[b].tail<3>() += (H.R * w_.grasp_centre).cross(dc);
     }
   }
+}
+
+void GraspEnergy::poseGradient(const EnergyCloud& cloud, const GraspPose& H, Workspace& ws, long slot,
+                               PoseTangent& grad) const {
+  (void)cloud;
+  const long Q = ws.queries, C = w_.point2.W.rows();
+  const float r = w_.info.radius;
+  const float invK = 1.0f / static_cast<float>(w_.info.neighbours);
+  const long M = ws.nb_count[static_cast<std::size_t>(slot)];
+  const int* nb_query = ws.nb_query.data() + slot * ws.max_cols;
+  const auto dx0 = ws.dX0.col(slot);
   // w_m = (1 - s_m)^2 with s_m = |d_m|^2 rho_i: dw/dd_m = -4 (1 - s_m) rho_i d_m, dw/drho_i = -2 (1 - s_m) |d_m|^2.
   ws.drho.setZero();
   for (long m = 0; m < M; ++m) {
-    const long i = ws.query_of[static_cast<std::size_t>(m)];
-    const auto df = ws.dx0.segment(i * (C + 1), C);
+    const long i = nb_query[m];
+    const auto df = dx0.segment(i * (C + 1), C);
     ws.dH.col(m) = (ws.wk[m] * invK) * df;
-    const float dw = (df.dot(ws.Hh.col(m)) + ws.dx0[i * (C + 1) + C]) * invK;
+    const float dw = (df.dot(ws.Hh.col(m)) + dx0[i * (C + 1) + C]) * invK;
     const float fall = std::max(0.0f, 1.0f - ws.s[m]);
     ws.kernel_grad[m] = dw * (-4.0f) * fall * ws.rho[i];
     ws.drho[i] += dw * (-2.0f) * fall * ws.s[m] / ws.rho[i];
   }
-  ws.dH.leftCols(M).array() *= ws.sig2.leftCols(M).array() * (1.0f + ws.A2.leftCols(M).array() * (1.0f - ws.sig2.leftCols(M).array()));
+  siluBackward(ws.dH, ws.A2, ws.sig2, M);
   ws.dS1.leftCols(M).noalias() = w_.point2.W.transpose() * ws.dH.leftCols(M);
-  ws.dS1.leftCols(M).array() *= ws.sig1.leftCols(M).array() * (1.0f + ws.A1.leftCols(M).array() * (1.0f - ws.sig1.leftCols(M).array()));
+  siluBackward(ws.dS1, ws.A1, ws.sig1, M);
   ws.dD.leftCols(M).noalias() = w_.point1.W.transpose() * ws.dS1.leftCols(M);
+  // d_m = R^T (p - R g_i - t) / r under t + dt, exp(dw) R:
+  //   dd/ddt = -R^T / r,  dd/ddw = R^T [p - t]x / r, and R^T (p - t) = r d_m + g_i.
   Eigen::Vector3f G = Eigen::Vector3f::Zero(), Omega = Eigen::Vector3f::Zero();
   for (long m = 0; m < M; ++m) {
     const Eigen::Vector3f g = ws.dD.col(m) + ws.kernel_grad[m] * ws.D.col(m);
     G += g;
-    Omega += cross(g, ws.D.col(m) + w_.query_points.col(ws.query_of[static_cast<std::size_t>(m)]) / r);
+    Omega += g.cross(ws.D.col(m) + w_.query_points.col(nb_query[m]) / r);
   }
   for (long i = 0; i < Q; ++i) {  // the cut point: rho_i = 1 / |d_cut|^2
-    if (ws.rho[i] == 1.0f || ws.drho[i] == 0.0f) continue;
+    if (ws.cut_point[static_cast<std::size_t>(slot * Q + i)] < 0 || ws.drho[i] == 0.0f) continue;
     const Eigen::Vector3f g = (ws.drho[i] * -2.0f * ws.rho[i] * ws.rho[i]) * ws.d_cut.col(i);
     G += g;
-    Omega += cross(g, ws.d_cut.col(i) + w_.query_points.col(i) / r);
+    Omega += g.cross(ws.d_cut.col(i) + w_.query_points.col(i) / r);
   }
-  // d_m = R^T (p - R g_i - t) / r under t + dt, exp(dw) R:
-  //   dd/ddt = -R^T / r,  dd/ddw = R^T [p - t]x / r, and R^T (p - t) = r d_m + g_i.
-  Eigen::Vector3f gt = -(H.R * G) / r;
-  Eigen::Vector3f gw = H.R * Omega;
-  if (excess > 0.0f) {
-    const Eigen::Vector3f dc = (excess / (sig * sig)) * to_c / dist;
-    gt += dc;
-    gw += cross(H.R * w_.grasp_centre, dc);
-  }
-  grad->head<3>() = gt;
-  grad->tail<3>() = gw;
-  return E;
+  grad.head<3>() = -(H.R * G) / r;
+  grad.tail<3>() = H.R * Omega;
 }
 
 }  // namespace unidiff

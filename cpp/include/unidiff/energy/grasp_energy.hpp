@@ -37,9 +37,10 @@ class GraspEnergy {
 
   /// Energies of `poses` at noise levels `k` (one per pose, in [0, 1]) on
   /// `cloud`, and their tangent gradients when `gradients` is not null
-  /// (resized to poses.size()). Poses are split over the OpenMP threads, each
-  /// with its own preallocated workspace. Not re-entrant: one call at a time
-  /// per GraspEnergy object.
+  /// (resized to poses.size()). Poses go in blocks of kBlock to the OpenMP
+  /// threads, each with its own preallocated workspace: per pose the
+  /// neighbour search and the point MLP, per block the head as matrix-matrix
+  /// products. Not re-entrant: one call at a time per GraspEnergy object.
   void evaluate(const EnergyCloud& cloud, const std::vector<GraspPose>& poses, const std::vector<float>& k,
                 std::vector<float>& energies, std::vector<PoseTangent>* gradients) const;
   /// The same with one noise level for all poses.
@@ -53,9 +54,13 @@ class GraspEnergy {
   Eigen::Vector3f centre(const GraspPose& H) const { return H.R * w_.grasp_centre + H.t; }
 
  private:
+  static constexpr long kBlock = 32;  ///< poses per head evaluation
   struct Workspace;
-  float evaluateOne(const EnergyCloud& cloud, const GraspPose& H, float k, Workspace& ws, PoseTangent* grad) const;
-  Workspace& workspace(int thread, long cloud_points) const;
+  void evaluateBlock(const EnergyCloud& cloud, const GraspPose* poses, const float* k, long count, Workspace& ws,
+                     float* energies, PoseTangent* grads) const;
+  void findNeighbours(const EnergyCloud& cloud, const GraspPose& H, Workspace& ws, long slot) const;
+  long pointFeatures(const EnergyCloud& cloud, const GraspPose& H, Workspace& ws, long slot) const;
+  void poseGradient(const EnergyCloud& cloud, const GraspPose& H, Workspace& ws, long slot, PoseTangent& grad) const;
 
   EnergyWeights w_;
   mutable std::vector<std::unique_ptr<Workspace>> workspaces_;
