@@ -43,6 +43,10 @@ int main(int argc, char** argv) {
   sample->add_option("--samples", so.langevin.samples, "samples")->capture_default_str()->check(CLI::PositiveNumber);
   sample->add_option("--annealed-steps", so.langevin.annealed_steps, "annealed steps")->capture_default_str();
   sample->add_option("--refine-steps", so.langevin.refine_steps, "noise-free steps")->capture_default_str();
+  sample->add_option("--k-start", so.langevin.k_start, "noise level of the first annealed step")->capture_default_str();
+  sample->add_option("--step", so.langevin.step, "annealed step size factor")->capture_default_str();
+  sample->add_option("--noise", so.langevin.noise, "injected noise scale")->capture_default_str();
+  sample->add_option("--refine-step", so.langevin.refine_step, "refinement step size factor")->capture_default_str();
   sample->add_option("--seed", so.seed, "seed")->capture_default_str();
 
   return unidiff::runCliProgram("unidiff_bench", app, argc, argv, [&] {

@@ -44,10 +44,11 @@ def label_exe() -> Path:
     return Path(os.environ.get("UNIDIFF_LABEL_EXE", bench_exe().parent / "unidiff_label"))
 
 
-def sample_and_label(folder: Path, points_m: np.ndarray, samples: int, seed: int, weights: Path, tmp: Path) -> dict:
+def sample_and_label(folder: Path, points_m: np.ndarray, samples: int, seed: int, weights: Path, tmp: Path,
+                     sampler_flags: list[str]) -> dict:
     np.save(tmp / "cloud.npy", points_m.astype(np.float32))
     subprocess.run([str(bench_exe()), "sample", "--weights", str(weights), "--cloud", str(tmp / "cloud.npy"),
-                    "--out", str(tmp / "grasps.npy"), "--samples", str(samples), "--seed", str(seed)],
+                    "--out", str(tmp / "grasps.npy"), "--samples", str(samples), "--seed", str(seed), *sampler_flags],
                    check=True, capture_output=True, text=True)
     out = tmp / "labels"
     subprocess.run([str(label_exe()), "--mesh", str(folder / "mesh.ply"), "--parts", str(folder / "parts.npy"),
@@ -62,10 +63,11 @@ def sample_and_label(folder: Path, points_m: np.ndarray, samples: int, seed: int
             "n_best_half": len(best_half), "collision_free": int((lab[:, cols["collision_free"]] > 0.5).sum())}
 
 
-def evaluate(data: Path, weights: Path, samples: int, views: int, log) -> dict:
+def evaluate(data: Path, weights: Path, samples: int, views: int, log, sampler_flags: list[str] | None = None,
+             max_objects: int | None = None) -> dict:
     model = read_weights(weights)
     centre_m = model.grasp_centre.numpy() * SCALE_M
-    folders = object_folders(data)
+    folders = object_folders(data)[:max_objects]
     if not folders:
         raise FileNotFoundError(f"no labelled objects under {data}")
     scores = defaultdict(lambda: ([], []))
@@ -87,7 +89,7 @@ def evaluate(data: Path, weights: Path, samples: int, views: int, log) -> dict:
                 e = energies_at_k0(model, ex)
                 scores[obj.category][0].append(e[ex.positive & ex.supported])
                 scores[obj.category][1].append(e[~ex.positive & ex.supported])
-                s = sample_and_label(folder, obj.views[v][0], samples, 1000 * i + v, weights, tmp)
+                s = sample_and_label(folder, obj.views[v][0], samples, 1000 * i + v, weights, tmp, sampler_flags or [])
                 for key, val in s.items():
                     sampling[obj.category][key] += val
             if (i + 1) % 10 == 0 or i + 1 == len(folders):
@@ -135,10 +137,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--weights", type=Path, default=DEFAULT_WEIGHTS)
     ap.add_argument("--samples", type=int, default=64, help="Langevin samples per view")
     ap.add_argument("--views", type=int, default=1, help="partial views per object")
+    ap.add_argument("--objects", type=int, default=None, help="only the first N objects")
     ap.add_argument("--json", type=Path, default=None, help="also write the report here")
+    ap.add_argument("sampler_flags", nargs="*", help="further `unidiff_bench sample` flags (after --)")
     args = ap.parse_args(argv)
     report = evaluate(args.data, args.weights, args.samples, args.views,
-                      lambda m: print(m, file=sys.stderr, flush=True))
+                      lambda m: print(m, file=sys.stderr, flush=True), args.sampler_flags, args.objects)
     print_report(report)
     if args.json:
         args.json.write_text(json.dumps(report, indent=1))

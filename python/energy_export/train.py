@@ -116,13 +116,11 @@ class Validation:
     """Fixed held-out examples (first view, whole object) with fixed noise draws."""
 
     def __init__(self, objects: list[LabelledObject], cfg: TrainConfig, centre_m: np.ndarray):
-        rng = np.random.default_rng(12345)
         self.examples = [e for e in (make_example(o, 0, cfg.model, centre_m, None) for o in objects) if e is not None]
-        self.rngs_seed = 777
-        self.cfg = cfg
+        self.noise_seed = 777
 
     def __call__(self, model: GraspEnergy) -> dict:
-        rng = np.random.default_rng(self.rngs_seed)
+        rng = np.random.default_rng(self.noise_seed)
         dsm = []
         pos, neg = [], []
         for ex in self.examples:
@@ -146,7 +144,10 @@ def load_objects(folders: list[Path], log) -> list[LabelledObject]:
     return out
 
 
-def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None = None, log=None) -> dict:
+def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None = None, log=None,
+          init: Path | None = None) -> dict:
+    """Trains and checkpoints to `out`; `init`: start from that checkpoint's weights (fresh optimizer and
+    schedule, e.g. a low-learning-rate phase after a time-capped run); its history is kept."""
     log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
     torch.manual_seed(cfg.seed)
     rng = np.random.default_rng(cfg.seed)
@@ -164,14 +165,20 @@ def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None =
     log(f"training on {len(folders)} objects, validating on {len(val_folders)}")
     objects = load_objects(folders, log)
     model = GraspEnergy(cfg.model)
+    history = []
+    if init is not None:
+        start, ck = load_checkpoint(init)
+        model.load_state_dict(start.state_dict())
+        history = list(ck["history"])
+        log(f"starting from {init} (step {history[-1]['step'] if history else 0})")
+    step0 = history[-1]["step"] if history else 0
+    seconds0 = history[-1]["seconds"] if history else 0.0
     centre_m = model.grasp_centre.numpy() * SCALE_M
     validate = Validation(load_objects(val_folders, log), cfg, centre_m)
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
     sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: 0.5 * (1 + math.cos(math.pi * min(1.0, s / cfg.steps))))
-    history = []
     t0 = time.monotonic()
     run_dsm = run_rank = None
-    best = math.inf
     for step in range(1, cfg.steps + 1):
         opt.zero_grad()
         losses = []
@@ -205,17 +212,18 @@ def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None =
             eta = elapsed / step * (cfg.steps - step)
             if cfg.minutes > 0:
                 eta = min(eta, max(0.0, 60 * cfg.minutes - elapsed))
-            history.append({"step": step, "seconds": elapsed, "train_dsm": run_dsm, "train_rank": run_rank, **v})
+            history.append({"step": step0 + step, "seconds": seconds0 + elapsed, "train_dsm": run_dsm,
+                            "train_rank": run_rank, **v})
             log(f"step {step}/{cfg.steps}  dsm {run_dsm:.4f}  rank {run_rank or math.nan:.4f}  "
                 f"val dsm {v['dsm']:.4f} auc {v['auc']:.4f}  lr {sched.get_last_lr()[0]:.2e}  "
                 f"{elapsed / 60:.1f} min, {eta / 60:.1f} min left")
             save_checkpoint(out, model, cfg, history)
-            best = min(best, v["dsm"])
         if out_of_time:
             log(f"time budget of {cfg.minutes} min reached at step {step}")
             break
     save_checkpoint(out, model, cfg, history)
-    return {"steps": history[-1]["step"] if history else 0, "seconds": time.monotonic() - t0, "history": history}
+    return {"steps": history[-1]["step"] if history else 0, "seconds": seconds0 + time.monotonic() - t0,
+            "history": history}
 
 
 def save_checkpoint(path: Path, model: GraspEnergy, cfg: TrainConfig, history: list) -> None:
@@ -242,13 +250,15 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--steps", type=int, default=None, help="optimizer steps (default: the preset's)")
     ap.add_argument("--minutes", type=float, default=None, help="stop after this many minutes")
     ap.add_argument("--seed", type=int, default=None, help="seed (default: the preset's)")
+    ap.add_argument("--lr", type=float, default=None, help="peak learning rate (default: the preset's)")
+    ap.add_argument("--init", type=Path, default=None, help="start from this checkpoint's weights")
 
 
 def run(args: argparse.Namespace) -> int:
     cfg = PRESETS[args.preset]
-    cfg = replace(cfg, **{k: v for k, v in (("steps", args.steps), ("minutes", args.minutes), ("seed", args.seed))
-                          if v is not None})
-    result = train(args.data, args.out, cfg, args.val_data)
+    cfg = replace(cfg, **{k: v for k, v in (("steps", args.steps), ("minutes", args.minutes), ("seed", args.seed),
+                                            ("lr", args.lr)) if v is not None})
+    result = train(args.data, args.out, cfg, args.val_data, init=args.init)
     last = result["history"][-1] if result["history"] else {}
     print(json.dumps({"checkpoint": str(args.out), "steps": result["steps"], "minutes": result["seconds"] / 60,
                       "val": {k: last.get(k) for k in ("dsm", "auc")}}))

@@ -10,6 +10,7 @@
 #include "support/box_scene.hpp"
 #include "support/support.hpp"
 #include "unidiff/io/json_file.hpp"
+#include "unidiff/io/scene_cloud.hpp"
 
 using namespace unidiff;
 using namespace unidiff::test;
@@ -68,10 +69,15 @@ class Cli : public ::testing::Test {
 }  // namespace
 
 TEST_F(Cli, TaskRunsGroundingThenDiffusionAndSelection) {
-  const RunResult r = grasp({"--task", (dir / "task.json").string(), "--render", (dir / "render.png").string()});
+  const RunResult r = grasp({"--task", (dir / "task.json").string(), "--render", (dir / "render.png").string(),
+                             "--grasps-ply", (dir / "grippers.ply").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json res = readJsonFile(dir / "result.json");
   EXPECT_EQ(res["type"], "unidiffgrasp.result");
+  ASSERT_TRUE(std::filesystem::exists(dir / "grippers.ply"));
+  if (!res["grasps"].empty()) {
+    EXPECT_EQ(readSceneCloud(dir / "grippers.ply").cloud.size(), 56u);  // 7 boxes x 8 corners
+  }
   EXPECT_EQ(res["version"], 1);
   EXPECT_EQ(res["id"], "t1");
   ASSERT_TRUE(res["status"] == "ok" || res["status"] == "no_grasp") << res.dump();

@@ -20,6 +20,7 @@
 #include "unidiff/config.hpp"
 #include "unidiff/grounding/grounding.hpp"
 #include "unidiff/io/atomic_write.hpp"
+#include "unidiff/io/gripper_mesh.hpp"
 #include "unidiff/io/mask.hpp"
 #include "unidiff/io/overlay.hpp"
 #include "unidiff/io/result.hpp"
@@ -40,6 +41,7 @@ struct GraspOptions {
   std::string method = "part-guided";
   std::uint64_t seed = 0;
   std::string render;
+  std::string grasps_ply;
   std::string weights;
   bool quiet = false;
   std::string watch;
@@ -140,6 +142,7 @@ int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanne
   const std::filesystem::path out(o.out);
   requireOutputFolder(out);  // refuse bad output paths before any work
   if (!o.render.empty()) requireOutputFolder(o.render);
+  if (!o.grasps_ply.empty()) requireOutputFolder(o.grasps_ply);
 
   const SceneScan scan = readSceneCloud(in.scene);
   GroundingInputs gi;
@@ -174,6 +177,11 @@ int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanne
   if (!o.render.empty()) {
     renderPlan(o.render, scan, in.camera, g, r, samples, planner.gripper());
     timer.mark("render");
+  }
+  if (!o.grasps_ply.empty()) {
+    std::vector<GripperDrawing> drawn;
+    for (const GraspResult& gr : r.grasps) drawn.push_back({gr.T_camera_grasp, gr.open_width, cv::Vec3b(255, 0, 255)});
+    writeGripperPly(o.grasps_ply, planner.gripper(), drawn);
   }
   for (const auto& s : timer.stages()) r.timing_ms.push_back(s);
   r.timing_ms.emplace_back("total", timer.totalMs());
@@ -272,6 +280,7 @@ int runGraspCli(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", o.seed, "random seed")->capture_default_str();
   app.add_option("--render", o.render, "PNG of the scene with what was grounded and chosen drawn in");
+  app.add_option("--grasps-ply", o.grasps_ply, "PLY of the chosen gripper(s) as boxes, camera frame (opens with scene.ply)");
   app.add_option("--weights", o.weights, "exported energy weights (default: models/energy/energy.bin)");
   app.add_flag("--quiet", o.quiet, "print nothing on success");
   app.add_option("--watch", o.watch, "serve a channel folder: DIR/tasks/*.json -> DIR/results/<id>.json (+ .png)");

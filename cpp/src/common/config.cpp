@@ -47,9 +47,11 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   addd("samples", d.samples, "N, poses sampled together (also --samples)");
   addd("annealed-steps", d.annealed_steps, "T, steps with the noise level falling from k = 1 to 0");
   addd("refine-steps", d.refine_steps, "noise-free steps at k = 0 after annealing");
+  addd("k-start", d.k_start, "noise level of the first annealed step (1 = object size, any rotation)");
   addd("step", d.step, "step size c = step * sigma(k)^2 (annealed phase)");
   addd("refine-step", d.refine_step, "step size c = refine-step * sigma(0)^2 (refinement)");
   addd("noise", d.noise, "scale of the injected noise");
+  addd("part-far-radius", d.part_far_radius, "far-field radius on the part cloud (units of 0.1 m; 0 = the model's)");
   addd("init-spread", d.init_spread, "std of the initial grasp-centre offset from a target point (units of 0.1 m)");
   addd("max-translation", d.max_translation, "clip of one translation step (units of 0.1 m)");
   addd("max-rotation", d.max_rotation, "clip of one rotation step (rad)");

@@ -48,6 +48,12 @@ LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& obj
     H.t = target.points().col(pick(rng)) + cfg.init_spread * offset - H.R * centre_in_grasp;
   }
 
+  EnergyCloud part_cloud;
+  if (part) {
+    part_cloud = *part;
+    if (cfg.part_far_radius > 0.0f) part_cloud.setFarRadius(cfg.part_far_radius);
+    part = &part_cloud;
+  }
   std::vector<float> e_obj, e_part;
   std::vector<PoseTangent> g_obj, g_part;
   auto step = [&](float k, float c, float noise) {
@@ -68,7 +74,9 @@ LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& obj
     }
   };
   for (int s = 0; s < cfg.annealed_steps; ++s) {
-    const float k = cfg.annealed_steps > 1 ? 1.0f - static_cast<float>(s) / static_cast<float>(cfg.annealed_steps - 1) : 0.0f;
+    const float k = cfg.annealed_steps > 1
+                        ? cfg.k_start * (1.0f - static_cast<float>(s) / static_cast<float>(cfg.annealed_steps - 1))
+                        : 0.0f;
     const float sigma = info.sigma(k);
     step(k, cfg.step * sigma * sigma, cfg.noise);
   }

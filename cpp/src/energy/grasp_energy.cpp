@@ -220,6 +220,7 @@ void GraspEnergy::evaluateBlock(const EnergyCloud& cloud, const GraspPose* poses
   const Eigen::Matrix3Xf& P = cloud.points();
   const long Q = ws.queries, C = w_.point2.W.rows(), F = info.time_frequencies;
   const float invK = 1.0f / static_cast<float>(info.neighbours);
+  const float far_radius = cloud.farRadius() > 0.0f ? cloud.farRadius() : info.far_radius;
 
   // 1. Per pose: neighbours, point MLP, pooled query features and noise embedding; the far-field term.
   for (long b = 0; b < count; ++b) {
@@ -243,7 +244,7 @@ void GraspEnergy::evaluateBlock(const EnergyCloud& cloud, const GraspPose* poses
     const Eigen::Vector3f c = H.R * w_.grasp_centre + H.t;
     const float dist = (c - P.col(ws.nearest[static_cast<std::size_t>(b)])).norm();
     const float sig = info.sigma(k[b]);
-    const float excess = std::max(0.0f, dist - info.far_radius);
+    const float excess = std::max(0.0f, dist - far_radius);
     ws.far[b] = excess * excess / (2.0f * sig * sig);
   }
 
@@ -272,7 +273,7 @@ void GraspEnergy::evaluateBlock(const EnergyCloud& cloud, const GraspPose* poses
     const Eigen::Vector3f c = H.R * w_.grasp_centre + H.t;
     const Eigen::Vector3f to_c = c - P.col(ws.nearest[static_cast<std::size_t>(b)]);
     const float dist = to_c.norm();
-    const float excess = std::max(0.0f, dist - info.far_radius);
+    const float excess = std::max(0.0f, dist - far_radius);
     if (excess > 0.0f) {
       const float sig = info.sigma(k[b]);
       const Eigen::Vector3f dc = (excess / (sig * sig)) * to_c / dist;

@@ -79,12 +79,20 @@ def judge(scene_dir: Path, result: dict, part_reach: float) -> dict:
             "centre_to_surface": float(d[nearest])}
 
 
-def run_trial(category: str, trial: int, methods: list[str], root: Path, extra: list[str], part_reach: float) -> dict:
+def scene_for(category: str, trial: int, root: Path) -> Path:
+    """The trial's scene (seed 5000 + trial), rendered once and reused."""
     scene_dir = root / f"{category}_{trial:03d}"
-    make_scene(category, 5000 + trial, scene_dir)
+    if not (scene_dir / "task.json").exists():
+        make_scene(category, 5000 + trial, scene_dir)
+    return scene_dir
+
+
+def run_trial(category: str, trial: int, methods: list[str], root: Path, extra: list[str], part_reach: float,
+              tag: str = "") -> dict:
+    scene_dir = scene_for(category, trial, root)
     out = {}
     for m in methods:
-        res_file = scene_dir / f"result_{m}.json"
+        res_file = scene_dir / f"result_{m}{tag}.json"
         t0 = time.perf_counter()
         proc = subprocess.run([str(grasp_exe()), "--task", str(scene_dir / "task.json"), "--out", str(res_file),
                                "--method", m, "--seed", str(trial), "--quiet", *extra], capture_output=True, text=True)

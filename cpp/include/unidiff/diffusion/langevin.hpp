@@ -1,7 +1,7 @@
 #pragma once
 // Annealed Langevin dynamics on SE(3) over the grasp energy: random initial
 // poses around the target cloud, `annealed_steps` steps with the noise level k
-// falling from 1 to 0, then `refine_steps` noise-free steps at k = 0; every
+// falling from k_start to 0, then `refine_steps` noise-free steps at k = 0; every
 // update phi = -(c/2) dE/dphi + sqrt(c) * noise * z is applied as
 // t <- t + dt, R <- exp(dw) R. Unconstrained: the energy on P. Part-guided:
 // each sample follows the gradient of the larger of E(H,k,P) and E(H,k,Pt).
@@ -17,11 +17,18 @@ namespace unidiff {
 
 struct LangevinConfig {
   int samples = 128;          ///< N poses sampled together
-  int annealed_steps = 40;    ///< T steps with k from 1 down to 0
+  int annealed_steps = 40;    ///< T steps with k from k_start down to 0
+  float k_start = 1.0f;       ///< noise level of the first annealed step (1: object size, any rotation)
   int refine_steps = 20;      ///< noise-free steps at k = 0
-  float step = 0.5f;          ///< c = step * sigma(k)^2 in the annealed phase
-  float refine_step = 0.5f;   ///< c = refine_step * sigma(0)^2 in the refinement
-  float noise = 0.5f;         ///< scale of the injected noise (CGDF: 0.5)
+  // The learned landscape is flatter than the ideal score z / sigma, so the
+  // steps are larger and the noise smaller than Langevin theory would set
+  // (CGDF: c about 0.5 sigma^2, noise 0.5). Chosen on held-out objects:
+  // with these, sampled energies reach those of labelled positives
+  // (python -m energy_export.evaluate, see README).
+  float step = 10.0f;         ///< c = step * sigma(k)^2 in the annealed phase
+  float refine_step = 5.0f;   ///< c = refine_step * sigma(0)^2 in the refinement
+  float noise = 0.1f;         ///< scale of the injected noise
+  float part_far_radius = 0.15f;  ///< far-field r0 on the part cloud (normalised units; 0 = the model's)
   float init_spread = 0.3f;   ///< std of the initial grasp-centre offset from a cloud point (normalised units)
   float max_translation = 0.3f;  ///< clip of one translation step (normalised units)
   float max_rotation = 0.5f;     ///< clip of one rotation step (rad)

@@ -34,8 +34,15 @@ class EnergyCloud {
   const Eigen::Matrix3Xf& points() const { return points_; }
   long size() const { return points_.cols(); }
 
+  /// r0 of the far-field term on this cloud (normalised units); 0 = the
+  /// model's. Part guidance reads the part cloud with a tighter one, so that
+  /// "near the part" means near enough to grasp it.
+  float farRadius() const { return far_radius_; }
+  void setFarRadius(float r) { far_radius_ = r; }
+
  private:
   Eigen::Matrix3Xf points_;
+  float far_radius_ = 0.0f;
 };
 
 }  // namespace unidiff
