@@ -2,8 +2,8 @@
 # Reproduces the shipped grasp energy (models/energy/energy.bin) and its
 # figures: the training data, training, export with the parity fixture, and
 # the quality and speed evaluations on held-out objects. Data goes to
-# ${DATA:-/tmp/unidiff_data} (outside git). Takes about 1 h 15 min on the
-# 2-core development machine (data 10 min, training 55 min, evaluation 10 min).
+# ${DATA:-/tmp/unidiff_data} (outside git). Takes about 1 h 40 min on the
+# 2-core development machine (data 15 min, training 73 min, evaluation 10 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DATA=${DATA:-/tmp/unidiff_data}
@@ -18,7 +18,11 @@ UG=.venv/bin/unidiffgrasp
 [ -f "$DATA/train1/summary.json" ] || $UG dataset --out "$DATA/train1" --objects 478 --seed 1
 [ -f "$DATA/test/summary.json" ] || $UG dataset --out "$DATA/test" --objects 110 --seed 7
 
-$UG train --data "$DATA/train0" "$DATA/train1" --out "$DATA/energy.pt" --steps 6000 --minutes 55
+# 55 min capped (about 3,300 of the 6,000 planned steps on this machine), then
+# 18 min more from there with the learning rate falling from 5e-4 to 0.
+$UG train --data "$DATA/train0" "$DATA/train1" --out "$DATA/energy_main.pt" --steps 6000 --minutes 55
+$UG train --data "$DATA/train0" "$DATA/train1" --init "$DATA/energy_main.pt" --lr 5e-4 --steps 1800 --minutes 18 \
+  --out "$DATA/energy.pt"
 $UG export --checkpoint "$DATA/energy.pt" --out models/energy/energy.bin --parity tests/data/energy_parity.json
 
 $PY -m energy_export.evaluate --data "$DATA/test" --json "$DATA/quality.json"
