@@ -57,7 +57,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"unidiff_grasp on {args.task} ({args.runs} runs, {os.cpu_count()} cores), flags: {' '.join(args.extra) or 'defaults'}")
     print(f"  samples {cand.get('samples')}, status {last.get('status')}")
     print(f"  {'stage':<28} {'median ms':>10}")
-    for name, v in stages.items():
+    order = ["read_inputs", "grounding.index", "grounding.masks", "grounding.points", "grounding.filter",
+             "grounding.object_recovery", "plan.prepare_clouds", "plan.diffusion", "plan.scene_collider",
+             "plan.selection", "render", "total"]
+    rank = {n: i for i, n in enumerate(order)}
+    for name, v in sorted(stages.items(), key=lambda kv: rank.get(kv[0], len(order) - 1)):
         print(f"  {name:<28} {np.median(v):>10.1f}")
     print(f"  {'process wall (load + plan)':<28} {1e3 * np.median(walls):>10.1f}   target <= 1500")
     print("  CGDF part-guided sampler on this class of CPU: ~64 000 ms (480 evaluations of 100 grasps, cgdf-facts.md)")
