@@ -2,8 +2,8 @@
 with a flared wall and a rounded rim ("pan"), and a long handle ("handle")
 of rounded rectangular section that leaves the wall near the rim, rises and
 runs out radially (a little bowed, widening or narrowing towards its end).
-The handle's first ring lies on the middle surface of the wall, so no stub
-shows inside the pan. Built with the pan centred on the origin and the
+The handle's first ring lies on the middle surface of the wall, so no end of
+the handle pokes through into the pan. Built with the pan centred on the origin and the
 handle along +x, then moved so the footprint's bounding box is centred on
 the origin. Object frame: z up.
 
