@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import subprocess
 import sys
 import tempfile
@@ -31,6 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
+from unidiffgrasp.world.dataset import label_exe
+
 from .bench import DEFAULT_WEIGHTS, bench_exe
 from .data import load_object, make_example, object_folders
 from .export import read_weights
@@ -38,10 +39,6 @@ from .model import SCALE_M
 from .train import auc, energies_at_k0
 
 PAPER = "paper/CGDF: no per-category AUC published; CGDF keeps samples below an empirical energy threshold"
-
-
-def label_exe() -> Path:
-    return Path(os.environ.get("UNIDIFF_LABEL_EXE", bench_exe().parent / "unidiff_label"))
 
 
 def sample_and_label(folder: Path, points_m: np.ndarray, samples: int, seed: int, weights: Path, tmp: Path,

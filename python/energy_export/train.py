@@ -181,7 +181,7 @@ def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None =
     run_dsm = run_rank = None
     for step in range(1, cfg.steps + 1):
         opt.zero_grad()
-        losses = []
+        dsm_vals, rank_vals = [], []
         for _ in range(cfg.objects_per_step):
             obj = objects[rng.integers(len(objects))]
             view = None if rng.random() < cfg.whole_share else int(rng.integers(len(obj.views)))
@@ -190,21 +190,23 @@ def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None =
                 continue
             ld = dsm_loss(model, ex, cfg.dsm_grasps, rng)
             lr_ = None if ex.is_part else rank_loss(model, ex, cfg.rank_grasps, rng)
-            total = sum(x for x in (ld, None if lr_ is None else cfg.rank_weight * lr_) if x is not None)
-            if not torch.is_tensor(total):
+            terms = [t for t in (ld, None if lr_ is None else cfg.rank_weight * lr_) if t is not None]
+            if not terms:
                 continue
-            (total / cfg.objects_per_step).backward()
-            losses.append((float(ld.detach()) if ld is not None else math.nan,
-                           float(lr_.detach()) if lr_ is not None else math.nan))
+            (sum(terms) / cfg.objects_per_step).backward()
+            if ld is not None:
+                dsm_vals.append(float(ld.detach()))
+            if lr_ is not None:
+                rank_vals.append(float(lr_.detach()))
         torch.nn.utils.clip_grad_norm_(model.parameters(), 10.0)
         opt.step()
         sched.step()
-        if losses:
-            d, r = np.nanmean([x[0] for x in losses]), np.nanmean([x[1] for x in losses]) if any(
-                not math.isnan(x[1]) for x in losses) else math.nan
+        if dsm_vals:  # running means of the two losses
+            d = float(np.mean(dsm_vals))
             run_dsm = d if run_dsm is None else 0.95 * run_dsm + 0.05 * d
-            if not math.isnan(r):
-                run_rank = r if run_rank is None else 0.95 * run_rank + 0.05 * r
+        if rank_vals:
+            r = float(np.mean(rank_vals))
+            run_rank = r if run_rank is None else 0.95 * run_rank + 0.05 * r
         elapsed = time.monotonic() - t0
         out_of_time = cfg.minutes > 0 and elapsed > 60 * cfg.minutes
         if step % cfg.val_every == 0 or step == cfg.steps or out_of_time:

@@ -106,12 +106,13 @@ void renderPlan(const std::filesystem::path& file, const SceneScan& scan, const 
     for (std::size_t i = 0; i < g.parts.size(); ++i) drawPoints(img, g.parts[i], camera, part_colours[i % 2], 2);
   }
   // Every sample's centre as a small dot (yellow on the part, grey elsewhere), the chosen gripper on top.
+  Cloud on_part, elsewhere;
   for (const SampledGrasp& s : samples) {
-    Cloud c;
-    const Eigen::Vector3d p = s.T_base_grasp * gripper.graspCentre();
-    c.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
-    drawPoints(img, c, camera, s.on_part ? cv::Scalar(0, 220, 255) : cv::Scalar(160, 160, 160), 3);
+    const Eigen::Vector3f p = (s.T_base_grasp * gripper.graspCentre()).cast<float>();
+    (s.on_part ? on_part : elsewhere).push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
   }
+  drawPoints(img, elsewhere, camera, cv::Scalar(160, 160, 160), 3);
+  drawPoints(img, on_part, camera, cv::Scalar(0, 220, 255), 3);
   for (const GraspResult& gr : r.grasps) drawGripper(img, gripper, gr.T_base_grasp, gr.open_width, camera, cv::Scalar(255, 0, 255), 2);
   addInset(img, g.object, camera);
   const std::string legend = g.regions ? "green: object P   red: left region   blue: right region"

@@ -37,13 +37,8 @@ std::vector<Eigen::Vector3d> finitePoints(const Cloud& c) {
 Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidates, const GripperModel& gripper) {
   Eigen::AlignedBox3d box;
   for (const Candidate& c : candidates) {
-    for (const GripperBox& b : gripper.boxes()) {
-      const Isometry3 T = c.T_base_grasp * gripper.T_grasp_box(b, gripper.widthMax());
-      for (int k = 0; k < 8; ++k) {
-        const Eigen::Vector3d s((k & 1) ? 0.5 : -0.5, (k & 2) ? 0.5 : -0.5, (k & 4) ? 0.5 : -0.5);
-        box.extend(T * Eigen::Vector3d(s.cwiseProduct(b.size)));
-      }
-    }
+    for (const GripperBox& b : gripper.boxes())
+      for (const Eigen::Vector3d& p : gripper.boxCorners(b, gripper.widthMax())) box.extend(c.T_base_grasp * p);
   }
   Cloud out;
   if (box.isEmpty()) return out;
@@ -56,10 +51,10 @@ Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidate
 
 }  // namespace
 
-GraspPlanner::GraspPlanner(const std::filesystem::path& weights)
-    : energy_(loadEnergy(weights, GripperModel::loadDefault().name())),
-      robot_(RobotModel::loadDefault()),
-      collision_model_(GripperModel::loadDefault()) {}
+GraspPlanner::GraspPlanner(const std::filesystem::path& weights) : GraspPlanner(weights, GripperModel::loadDefault()) {}
+
+GraspPlanner::GraspPlanner(const std::filesystem::path& weights, GripperModel gripper)
+    : energy_(loadEnergy(weights, gripper.name())), robot_(RobotModel::loadDefault()), collision_model_(std::move(gripper)) {}
 
 void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const PlannerConfig& cfg, std::uint64_t seed,
                         Result& r, StageTimer& timer, std::vector<SampledGrasp>* samples) const {

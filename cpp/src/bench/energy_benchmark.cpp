@@ -54,7 +54,9 @@ double gemmRate(int n) {
     c.noalias() = a * b;
     best = std::max(best, 2.0 * n * n * n / seconds(t0, Clock::now()) * 1e-9);
   }
-  return best + 0.0 * c(0, 0);
+  volatile float keep = c(0, 0);  // the product is used, so it is not optimised away
+  (void)keep;
+  return best;
 }
 
 }  // namespace

@@ -176,7 +176,7 @@ void GraspEnergy::findNeighbours(const EnergyCloud& cloud, const GraspPose& H, W
   }
   ws.nb_count[static_cast<std::size_t>(slot)] = M;
   ws.columns += M;
-  const Eigen::Vector3f c = H.R * w_.grasp_centre + H.t;
+  const Eigen::Vector3f c = centre(H);
   long nearest = 0;
   ws.d2.head(N) = (P.colwise() - c).colwise().squaredNorm().transpose().array();
   ws.d2.head(N).minCoeff(&nearest);
@@ -241,7 +241,7 @@ void GraspEnergy::evaluateBlock(const EnergyCloud& cloud, const GraspPose* poses
       x0[Q * (C + 1) + f] = std::sin(a);
       x0[Q * (C + 1) + F + f] = std::cos(a);
     }
-    const Eigen::Vector3f c = H.R * w_.grasp_centre + H.t;
+    const Eigen::Vector3f c = centre(H);
     const float dist = (c - P.col(ws.nearest[static_cast<std::size_t>(b)])).norm();
     const float sig = info.sigma(k[b]);
     const float excess = std::max(0.0f, dist - far_radius);
@@ -270,7 +270,7 @@ void GraspEnergy::evaluateBlock(const EnergyCloud& cloud, const GraspPose* poses
     pointFeatures(cloud, poses[b], ws, b);  // recomputed: cheaper than keeping every pose's activations
     poseGradient(cloud, poses[b], ws, b, grads[b]);
     const GraspPose& H = poses[b];
-    const Eigen::Vector3f c = H.R * w_.grasp_centre + H.t;
+    const Eigen::Vector3f c = centre(H);
     const Eigen::Vector3f to_c = c - P.col(ws.nearest[static_cast<std::size_t>(b)]);
     const float dist = to_c.norm();
     const float excess = std::max(0.0f, dist - far_radius);

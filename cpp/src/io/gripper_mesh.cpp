@@ -7,18 +7,13 @@
 namespace unidiff {
 
 void writeGripperPly(const std::filesystem::path& file, const GripperModel& gripper, const std::vector<GripperDrawing>& grasps) {
-  // Corner k of a unit box: bit 0 -> x, bit 1 -> y, bit 2 -> z. Two triangles per face, outward.
+  // Corners as GripperModel::boxCorners numbers them; two triangles per face, outward.
   static const int faces[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
                                    {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
   std::vector<std::pair<Eigen::Vector3d, cv::Vec3b>> vertices;
   for (const GripperDrawing& g : grasps) {
-    for (const GripperBox& b : gripper.boxes()) {
-      const Isometry3 T = g.T_frame_grasp * gripper.T_grasp_box(b, g.width);
-      for (int k = 0; k < 8; ++k) {
-        const Eigen::Vector3d s((k & 1) ? 0.5 : -0.5, (k & 2) ? 0.5 : -0.5, (k & 4) ? 0.5 : -0.5);
-        vertices.emplace_back(T * Eigen::Vector3d(s.cwiseProduct(b.size)), g.rgb);
-      }
-    }
+    for (const GripperBox& b : gripper.boxes())
+      for (const Eigen::Vector3d& p : gripper.boxCorners(b, g.width)) vertices.emplace_back(g.T_frame_grasp * p, g.rgb);
   }
   const std::size_t boxes = vertices.size() / 8;
   writeAtomically(file, [&](const std::filesystem::path& tmp) {

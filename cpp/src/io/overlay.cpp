@@ -56,12 +56,9 @@ void drawGripper(cv::Mat3b& image, const GripperModel& gripper, const Isometry3&
   static const int edges[12][2] = {{0, 1}, {1, 3}, {3, 2}, {2, 0}, {4, 5}, {5, 7}, {7, 6}, {6, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   for (const GripperBox& b : gripper.boxes()) {
     if (b.name == "wrist") continue;
-    const Isometry3 T = gripper.T_grasp_box(b, width);
+    const auto corners = gripper.boxCorners(b, width);
     std::optional<cv::Point> corner[8];
-    for (int c = 0; c < 8; ++c) {
-      const Eigen::Vector3d s((c & 1) ? 0.5 : -0.5, (c & 2) ? 0.5 : -0.5, (c & 4) ? 0.5 : -0.5);
-      corner[c] = pixel(T * Eigen::Vector3d(s.cwiseProduct(b.size)));
-    }
+    for (std::size_t c = 0; c < 8; ++c) corner[c] = pixel(corners[c]);
     for (const auto& e : edges)
       if (corner[e[0]] && corner[e[1]]) cv::line(image, *corner[e[0]], *corner[e[1]], colour, thickness, cv::LINE_AA);
   }

@@ -47,6 +47,16 @@ GripperModel GripperModel::load(const std::filesystem::path& file) {
 
 GripperModel GripperModel::loadDefault() { return load(modelsDir() / "baxter" / "gripper.json"); }
 
+std::array<Eigen::Vector3d, 8> GripperModel::boxCorners(const GripperBox& b, double width) const {
+  const Isometry3 T = T_grasp_box(b, width);
+  std::array<Eigen::Vector3d, 8> c;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d s((k & 1) ? 0.5 : -0.5, (k & 2) ? 0.5 : -0.5, (k & 4) ? 0.5 : -0.5);
+    c[static_cast<std::size_t>(k)] = T * Eigen::Vector3d(s.cwiseProduct(b.size));
+  }
+  return c;
+}
+
 Isometry3 GripperModel::T_grasp_box(const GripperBox& b, double width) const {
   const double w = std::clamp(width, width_min_, width_max_);
   Isometry3 t = Isometry3::Identity();

@@ -32,6 +32,7 @@ import numpy as np
 import trimesh
 
 from ..reasoning.frontend import grasp_exe
+from ..world.dataset import REPO, label_exe
 from ..world.generate import make_scene
 
 SINGLE_ARM = ["bottle", "knife", "screwdriver", "pan", "mug", "pliers", "kettle"]
@@ -46,11 +47,7 @@ PAPER_CFR = {
     "Ours": {"bottle": 0.933, "knife": 0.967, "screwdriver": 1.000, "pan": 1.000, "mug": 0.800, "pliers": 0.800,
              "kettle": 0.800, "average": 0.900},
 }
-GRASP_CENTRE = np.array([0.0, 0.0, -0.0185])
-
-
-def label_exe() -> Path:
-    return grasp_exe().parent / "unidiff_label"
+GRASP_CENTRE = np.asarray(json.loads((REPO / "models" / "baxter" / "gripper.json").read_text())["grasp_centre"])
 
 
 def judge(scene_dir: Path, result: dict, part_reach: float) -> dict:

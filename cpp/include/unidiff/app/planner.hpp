@@ -39,6 +39,8 @@ class GraspPlanner {
             StageTimer& timer, std::vector<SampledGrasp>* samples = nullptr) const;
 
  private:
+  GraspPlanner(const std::filesystem::path& weights, GripperModel gripper);
+
   GraspEnergy energy_;
   RobotModel robot_;
   GripperCollisionModel collision_model_;

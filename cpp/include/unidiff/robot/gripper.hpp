@@ -2,6 +2,7 @@
 // The one description of the gripper (models/baxter/gripper.json) that every
 // component reads: collision, the diffusion's gripper points, simulation,
 // training and rendering. Immutable once loaded.
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -42,6 +43,9 @@ class GripperModel {
   /// Pose of box `b`'s centre in the grasp frame with the pads `width` apart
   /// (clamped to [widthMin, widthMax]).
   Isometry3 T_grasp_box(const GripperBox& b, double width) const;
+  /// The 8 corners of box `b` in the grasp frame at pad gap `width`; corner k
+  /// takes the +x half when bit 0 is set, +y for bit 1, +z for bit 2.
+  std::array<Eigen::Vector3d, 8> boxCorners(const GripperBox& b, double width) const;
   /// Centres of the two pad faces (the contact points) in the grasp frame, +y first.
   std::pair<Eigen::Vector3d, Eigen::Vector3d> padCentres(double width) const;
 
