@@ -16,7 +16,7 @@ option(UNIDIFF_WERROR "Treat warnings as errors" OFF)
 # ---- dependencies (all through their CMake packages) -----------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
-find_package(PCL REQUIRED COMPONENTS common io filters kdtree search segmentation sample_consensus)
+find_package(PCL REQUIRED COMPONENTS common io filters kdtree search features segmentation sample_consensus)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Bullet REQUIRED)
 find_package(urdfdom REQUIRED)

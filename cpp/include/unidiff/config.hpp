@@ -8,6 +8,7 @@
 #include "unidiff/collision/collision_config.hpp"
 #include "unidiff/diffusion/langevin.hpp"
 #include "unidiff/grounding/grounding_config.hpp"
+#include "unidiff/selection/dual_arm.hpp"
 #include "unidiff/selection/part_hit.hpp"
 #include "unidiff/selection/single_arm.hpp"
 
@@ -26,8 +27,9 @@ GraspMethod parseGraspMethod(const std::string& text);
 struct PlannerConfig {
   GroundingConfig grounding;
   LangevinConfig diffusion;
-  CollisionConfig collision{0.0, 2, 0.0};  ///< scene checks tolerate 2 noisy points
+  CollisionConfig collision{0.0, 2, 0.01};  ///< scene checks tolerate 2 noisy points; grippers of a pair 1 cm apart
   SelectionConfig selection;
+  DualArmConfig dual;
   PartHitConfig part_hit;
   GraspMethod method = GraspMethod::PartGuided;
 };

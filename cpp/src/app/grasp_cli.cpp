@@ -119,10 +119,16 @@ void renderPlan(const std::filesystem::path& file, const SceneScan& scan, const 
                                        : "green: object P   red: target part Pt   dots: sample centres (yellow on Pt)";
   cv::putText(img, legend, cv::Point(20, 40), cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
   std::string status = std::string("status ") + toString(r.status);
-  if (!r.grasps.empty()) {
+  if (r.grasps.size() == 1) {
     char buf[160];
     std::snprintf(buf, sizeof buf, ": %s arm, width %.1f mm, energy %.2f (magenta)", r.grasps[0].arm.c_str(),
                   1e3 * r.grasps[0].width, r.grasps[0].energy);
+    status += buf;
+  } else if (r.grasps.size() == 2) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, ": pair %.0f mm apart, epsilon %.3f, energies %.2f / %.2f (magenta)",
+                  1e3 * r.selection.value("pair_distance_m", 0.0), r.selection.value("pair_epsilon", 0.0),
+                  r.grasps[0].energy, r.grasps[1].energy);
     status += buf;
   } else {
     status += ": " + r.reason;
@@ -195,11 +201,14 @@ int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanne
     std::printf("candidates:");
     for (const auto& [stage, n] : r.candidates) std::printf(" %s %lld", stage.c_str(), n);
     std::printf("\n");
-    if (!r.grasps.empty()) {
-      const GraspResult& gr = r.grasps[0];
+    for (const GraspResult& gr : r.grasps) {
       const Eigen::Vector3d p = gr.T_base_grasp.translation();
       std::printf("grasp: %s arm at (%.3f, %.3f, %.3f) m in base, width %.1f mm, energy %.3f\n", gr.arm.c_str(), p.x(), p.y(),
                   p.z(), 1e3 * gr.width, gr.energy);
+    }
+    if (r.grasps.size() == 2) {
+      std::printf("pair: %.0f mm between the gripper centres, force-closure epsilon %.4f\n",
+                  1e3 * r.selection.value("pair_distance_m", 0.0), r.selection.value("pair_epsilon", 0.0));
     }
     for (const auto& [stage, ms] : r.timing_ms) std::printf("  %-28s %8.1f ms\n", stage.c_str(), ms);
     std::printf("status: %s%s%s\nwrote %s%s%s\n", toString(r.status), r.reason.empty() ? "" : ": ", r.reason.c_str(), out.string().c_str(),

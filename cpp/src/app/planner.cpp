@@ -7,6 +7,8 @@
 #include "unidiff/energy/energy_cloud.hpp"
 #include "unidiff/selection/part_hit.hpp"
 #include "unidiff/selection/single_arm.hpp"
+#include "unidiff/selection/surface_points.hpp"
+#include "unidiff/common/error.hpp"
 
 namespace unidiff {
 
@@ -56,47 +58,81 @@ GraspPlanner::GraspPlanner(const std::filesystem::path& weights) : GraspPlanner(
 GraspPlanner::GraspPlanner(const std::filesystem::path& weights, GripperModel gripper)
     : energy_(loadEnergy(weights, gripper.name())), robot_(RobotModel::loadDefault()), collision_model_(std::move(gripper)) {}
 
+namespace {
+
+/// Mixes the run's seed into a distinct stream per target region.
+std::uint64_t regionSeed(std::uint64_t seed, std::size_t region) { return seed + 0x9E3779B97F4A7C15ull * region; }
+
+double halfDiagonal(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::AlignedBox3d box;
+  for (const auto& p : points) box.extend(p);
+  return box.isEmpty() ? 1e-3 : std::max(0.5 * box.diagonal().norm(), 1e-3);
+}
+
+}  // namespace
+
+GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const Cloud& target, const Normalisation& norm,
+                                           const PlannerConfig& cfg, std::uint64_t seed) const {
+  const EnergyModelInfo& info = energy_.info();
+  const EnergyCloud Pt = EnergyCloud::prepare(target, norm, info);
+  const bool guided = cfg.method == GraspMethod::PartGuided;
+  const LangevinSamples s = sampleLangevin(energy_, P, guided ? &Pt : nullptr, cfg.diffusion, seed);
+  Sampled out;
+  out.all.resize(s.poses.size());
+  for (std::size_t i = 0; i < s.poses.size(); ++i) {
+    SampledGrasp& a = out.all[i];
+    a.T_base_grasp = toBase(s.poses[i], norm);
+    a.energy = s.energy_object[i];
+    a.on_part = landsOnPart(energy_.centre(s.poses[i]), P.points(), Pt.points(), static_cast<float>(info.scale_m),
+                            cfg.part_hit);
+    out.on_part += a.on_part;
+    if (cfg.method == GraspMethod::Filter && !a.on_part) continue;
+    out.candidates.push_back({a.T_base_grasp, a.energy, guided ? s.energy_part[i] : 0.0});
+  }
+  return out;
+}
+
+GraspResult GraspPlanner::graspResult(const Candidate& c, const ArmSolution& sol, const Camera& camera,
+                                      const std::vector<Eigen::Vector3d>& object, int part) const {
+  GraspResult out;
+  out.arm = armName(sol.arm);
+  out.T_base_grasp = c.T_base_grasp;
+  out.T_camera_grasp = camera.T_base_camera.inverse() * c.T_base_grasp;
+  out.width = closingWidth(gripper(), object, c.T_base_grasp);
+  out.open_width = gripper().widthMax();
+  out.energy = c.energy;
+  out.part = part;
+  const auto& names = robot_.jointNames(sol.arm);
+  for (int j = 0; j < kArmJoints; ++j) {
+    out.joint_positions.emplace_back(names[static_cast<std::size_t>(j)], sol.q_grasp[j]);
+    out.pregrasp_joint_positions.emplace_back(names[static_cast<std::size_t>(j)], sol.q_pregrasp[j]);
+  }
+  return out;
+}
+
 void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const PlannerConfig& cfg, std::uint64_t seed,
                         Result& r, StageTimer& timer, std::vector<SampledGrasp>* samples) const {
   if (r.mode == ArmMode::Dual) {
-    r.status = ResultStatus::NoGrasp;
-    r.reason = "dual-arm pair selection is not built yet: only single-arm tasks are planned";
+    planDual(g, camera, cfg, seed, r, timer, samples);
     return;
   }
-  const EnergyModelInfo& info = energy_.info();
-  const Normalisation norm = Normalisation::fromObject(g.object, info.scale_m);
-  const EnergyCloud P = EnergyCloud::prepare(g.object, norm, info);
-  const EnergyCloud Pt = EnergyCloud::prepare(g.parts.front(), norm, info);
-  timer.mark("prepare_clouds");
-
-  const bool guided = cfg.method == GraspMethod::PartGuided;
-  const LangevinSamples s = sampleLangevin(energy_, P, guided ? &Pt : nullptr, cfg.diffusion, seed);
+  const Normalisation norm = Normalisation::fromObject(g.object, energy_.info().scale_m);
+  const EnergyCloud P = EnergyCloud::prepare(g.object, norm, energy_.info());
+  Sampled s = sample(P, g.parts.front(), norm, cfg, seed);
   timer.mark("diffusion");
-
-  std::vector<SampledGrasp> all(s.poses.size());
-  std::vector<Candidate> candidates;
-  long on_part = 0;
-  for (std::size_t i = 0; i < s.poses.size(); ++i) {
-    all[i].T_base_grasp = toBase(s.poses[i], norm);
-    all[i].energy = s.energy_object[i];
-    all[i].on_part = landsOnPart(energy_.centre(s.poses[i]), P.points(), Pt.points(), static_cast<float>(info.scale_m),
-                                 cfg.part_hit);
-    on_part += all[i].on_part;
-    if (cfg.method == GraspMethod::Filter && !all[i].on_part) continue;
-    candidates.push_back({all[i].T_base_grasp, all[i].energy, 0.0});
-  }
+  const std::vector<Candidate>& candidates = s.candidates;
   const CloudCollider scene(collision_model_, cropToGrippers(g.scene, candidates, gripper()), cfg.collision);
   timer.mark("scene_collider");
   const SingleArmSelection sel = selectSingleArm(candidates, scene, robot_, gripper().pregraspDistance(), cfg.selection);
   timer.mark("selection");
 
-  r.candidates.emplace_back("samples", static_cast<long long>(s.poses.size()));
-  r.candidates.emplace_back("on_part", on_part);
+  r.candidates.emplace_back("samples", static_cast<long long>(s.all.size()));
+  r.candidates.emplace_back("on_part", s.on_part);
   if (cfg.method == GraspMethod::Filter) r.candidates.emplace_back("kept_on_part", static_cast<long long>(candidates.size()));
   r.candidates.emplace_back("collision_free", sel.collision_free);
   r.candidates.emplace_back("ik_tried", sel.ik_tried);
   r.candidates.emplace_back("chosen", sel.chosen ? 1 : 0);
-  if (samples) *samples = std::move(all);
+  if (samples) *samples = std::move(s.all);
   if (!sel.chosen) {
     r.status = ResultStatus::NoGrasp;
     r.reason = candidates.empty()            ? "no sample landed on the part"
@@ -104,20 +140,73 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
                                              : "no collision-free candidate is reachable by either arm";
     return;
   }
-  const Candidate& c = candidates[*sel.chosen];
-  GraspResult out;
-  out.arm = armName(sel.solution->arm);
-  out.T_base_grasp = c.T_base_grasp;
-  out.T_camera_grasp = camera.T_base_camera.inverse() * c.T_base_grasp;
-  out.width = closingWidth(gripper(), finitePoints(g.object), c.T_base_grasp);
-  out.open_width = gripper().widthMax();
-  out.energy = c.energy;
-  const auto& names = robot_.jointNames(sel.solution->arm);
-  for (int j = 0; j < kArmJoints; ++j) {
-    out.joint_positions.emplace_back(names[static_cast<std::size_t>(j)], sel.solution->q_grasp[j]);
-    out.pregrasp_joint_positions.emplace_back(names[static_cast<std::size_t>(j)], sel.solution->q_pregrasp[j]);
+  r.grasps.push_back(graspResult(candidates[*sel.chosen], *sel.solution, camera, finitePoints(g.object), 0));
+  r.status = ResultStatus::Ok;
+}
+
+void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const PlannerConfig& cfg, std::uint64_t seed,
+                            Result& r, StageTimer& timer, std::vector<SampledGrasp>* samples) const {
+  if (!g.regions) throw std::logic_error("planDual: the grounded scene has no dual-arm regions");
+  if (cfg.method != GraspMethod::PartGuided) {
+    throw InputError("--method", std::string("dual-arm tasks are planned part-guided only, not '") + toString(cfg.method) + "'");
   }
-  r.grasps.push_back(out);
+  const Normalisation norm = Normalisation::fromObject(g.object, energy_.info().scale_m);
+  const EnergyCloud P = EnergyCloud::prepare(g.object, norm, energy_.info());
+  PlannerConfig per_arm = cfg;
+  per_arm.diffusion.samples = cfg.dual.samples_per_arm;
+  Sampled left = sample(P, g.regions->left, norm, per_arm, regionSeed(seed, 0));
+  Sampled right = sample(P, g.regions->right, norm, per_arm, regionSeed(seed, 1));
+  timer.mark("diffusion");
+
+  std::vector<Candidate> both = left.candidates;
+  both.insert(both.end(), right.candidates.begin(), right.candidates.end());
+  const CloudCollider scene(collision_model_, cropToGrippers(g.scene, both, gripper()), cfg.collision);
+  timer.mark("scene_collider");
+  const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
+  const SurfacePoints surface = estimateSurface(object, camera.T_base_camera.translation(), cfg.dual.normal_radius);
+  timer.mark("surface_normals");
+  const DualArmSelection sel = selectDualArm(left.candidates, right.candidates, scene, surface, halfDiagonal(object),
+                                             robot_, gripper().pregraspDistance(), cfg.selection, cfg.dual);
+  timer.mark("selection");
+
+  const std::pair<const char*, const Sampled*> arms[] = {{"left", &left}, {"right", &right}};
+  const std::pair<const char*, const ArmFunnel*> funnels[] = {{"left", &sel.left}, {"right", &sel.right}};
+  for (std::size_t a = 0; a < 2; ++a) {
+    const std::string side = arms[a].first;
+    r.candidates.emplace_back(side + ".samples", static_cast<long long>(arms[a].second->all.size()));
+    r.candidates.emplace_back(side + ".on_part", arms[a].second->on_part);
+    r.candidates.emplace_back(side + ".energy_ok", funnels[a].second->energy_ok);
+    r.candidates.emplace_back(side + ".collision_free", funnels[a].second->collision_free);
+    r.candidates.emplace_back(side + ".ik_tried", funnels[a].second->ik_tried);
+    r.candidates.emplace_back(side + ".reachable", funnels[a].second->reachable);
+  }
+  r.candidates.emplace_back("pairs", sel.pairs.pairs);
+  r.candidates.emplace_back("pairs_visited", sel.pairs.visited);
+  r.candidates.emplace_back("pairs_collision_free", sel.pairs.collision_free);
+  r.candidates.emplace_back("chosen", sel.pair ? 1 : 0);
+  if (samples) {
+    *samples = std::move(left.all);
+    samples->insert(samples->end(), right.all.begin(), right.all.end());
+  }
+  if (!sel.pair) {
+    r.status = ResultStatus::NoGrasp;
+    const ArmFunnel* empty = sel.left.reachable == 0 ? &sel.left : sel.right.reachable == 0 ? &sel.right : nullptr;
+    if (empty) {
+      const std::string side = empty == &sel.left ? "left" : "right";
+      r.reason = empty->energy_ok == 0        ? "no " + side + "-region sample is below the energy threshold"
+                 : empty->collision_free == 0 ? "every " + side + "-region candidate collides with the scene"
+                                              : "no " + side + "-region candidate is reachable by the " + side + " arm";
+    } else {
+      r.reason = sel.pairs.collision_free == 0 ? "every candidate pair of grippers collides"
+                                               : "no collision-free pair holds the object in force closure";
+    }
+    return;
+  }
+  const DualArmPair& p = *sel.pair;
+  r.grasps.push_back(graspResult(left.candidates[p.left], p.left_solution, camera, object, 0));
+  r.grasps.push_back(graspResult(right.candidates[p.right], p.right_solution, camera, object, 1));
+  r.selection = {{"pair_epsilon", p.epsilon}, {"pair_distance_m", p.distance},
+                 {"friction", cfg.dual.force_closure.friction}};
   r.status = ResultStatus::Ok;
 }
 

@@ -59,11 +59,22 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   auto addc = adder("collision", "Collision (gripper against the scene cloud)");
   addc("point-radius", cfg.collision.point_radius, "m; each scene point is a sphere of this radius");
   addc("allowed-points", cfg.collision.allowed_points, "scene points inside the gripper still counted as free (sensor noise)");
+  addc("dual-clearance", cfg.collision.dual_clearance, "m; the two grippers of a pair closer than this collide");
 
   auto adds = adder("selection", "Selection (reachability, part hit)");
   adds("max-ik-candidates", cfg.selection.max_ik_candidates, "IK is tried on at most this many collision-free grasps");
   adds("ik-restarts", cfg.selection.ik.max_restarts, "random IK restarts per solve");
   adds("part-reach", cfg.part_hit.reach, "m; a grasp is on Pt when its centre is this close to a Pt point");
+
+  DualArmConfig& u = cfg.dual;
+  auto addu = adder("dual", "Dual-arm pair selection");
+  addu("samples-per-arm", u.samples_per_arm, "N, diffusion samples per target region (dual-arm tasks)");
+  addu("max-energy", u.max_energy, "delta: a grasp is kept when E(H,0,P) and E(H,0,Pt_i) are both below it");
+  addu("pair-candidates", u.pair_candidates, "reachable grasps kept per arm before pairing");
+  addu("max-ik-candidates", u.max_ik_candidates, "IK is tried on at most this many grasps per arm");
+  addu("normal-radius", u.normal_radius, "m; neighbourhood of the surface normals of P (contacts)");
+  addu("friction", u.force_closure.friction, "friction coefficient at the pads (force closure)");
+  addu("min-epsilon", u.force_closure.min_epsilon, "the pair is in force closure when its Ferrari-Canny epsilon exceeds this");
 }
 
 }  // namespace unidiff

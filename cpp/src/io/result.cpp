@@ -33,7 +33,7 @@ Json toJson(const Result& r) {
   for (const auto& [stage, ms] : r.timing_ms) timing[stage] = ms;
   Json doc = {{"type", Result::kType}, {"version", Result::kVersion}, {"id", r.id}, {"mode", toString(r.mode)},
               {"status", toString(r.status)}, {"grasps", grasps}, {"candidates", candidates}, {"timing_ms", timing},
-              {"grounding", r.grounding}};
+              {"grounding", r.grounding}, {"selection", r.selection}};
   if (r.status != ResultStatus::Ok) doc["reason"] = r.reason;
   return doc;
 }

@@ -111,23 +111,26 @@ PadContacts findPadContacts(const GripperModel& gripper, const SurfacePoints& su
   const Eigen::Vector3d y_base = T_base_grasp.linear().col(1);
   for (std::size_t i = 0; i < local.size(); ++i) {
     const double facing = surface.normal(static_cast<std::size_t>(index[i])).dot(y_base);
-    if (plus_y[i] >= y_max - cfg.patch_tolerance && facing > 0) plus.push_back(static_cast<int>(i));
-    if (minus_y[i] <= y_min + cfg.patch_tolerance && facing < 0) minus.push_back(static_cast<int>(i));
+    if (plus_y[i] >= y_max - cfg.patch_tolerance && (facing > 0 || cfg.orient_to_pads)) plus.push_back(static_cast<int>(i));
+    if (minus_y[i] <= y_min + cfg.patch_tolerance && (facing < 0 || cfg.orient_to_pads)) minus.push_back(static_cast<int>(i));
   }
   auto all_on_pad = [&](const std::vector<int>& members) {
     return std::all_of(members.begin(), members.end(), [&](int m) { return on_pad[static_cast<std::size_t>(m)]; });
   };
   out.within_pads = all_on_pad(plus) && all_on_pad(minus);
-  auto contacts = [&](const std::vector<int>& members) {
+  // `pad_side` is +1 for the +y pad: the outward normal there faces +y.
+  auto contacts = [&](const std::vector<int>& members, double pad_side) {
     std::vector<Contact> cs;
     for (int m : spread(members, local, cfg.max_patch_points)) {
       const auto s = static_cast<std::size_t>(index[static_cast<std::size_t>(m)]);
-      cs.push_back({surface.point(s), -surface.normal(s)});
+      Eigen::Vector3d n = surface.normal(s);
+      if (cfg.orient_to_pads && pad_side * n.dot(y_base) < 0) n = -n;
+      cs.push_back({surface.point(s), -n});
     }
     return cs;
   };
-  out.plus = contacts(plus);
-  out.minus = contacts(minus);
+  out.plus = contacts(plus, 1.0);
+  out.minus = contacts(minus, -1.0);
   out.part_plus = majority(plus, surface, index);
   out.part_minus = majority(minus, surface, index);
   return out;

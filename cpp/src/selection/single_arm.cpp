@@ -6,17 +6,23 @@
 
 namespace unidiff {
 
+std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorkspace& ws, Arm arm,
+                                        const Isometry3& T_base_grasp, double pregrasp_distance, const IkConfig& ik) {
+  const IkResult grasp = solveIk(robot, ws, arm, T_base_grasp, ik);
+  if (!grasp.solved()) return std::nullopt;
+  const Isometry3 T_pre = T_base_grasp * Isometry3(Eigen::Translation3d(0, 0, -pregrasp_distance));
+  const IkResult pre = solveIk(robot, ws, arm, T_pre, ik, &grasp.q);
+  if (!pre.solved()) return std::nullopt;
+  const double margin = std::min(jointLimitMargin(robot, arm, grasp.q), jointLimitMargin(robot, arm, pre.q));
+  return ArmSolution{arm, pre.q, grasp.q, margin};
+}
+
 std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspace& ws, const Isometry3& T_base_grasp,
                                       double pregrasp_distance, const IkConfig& ik) {
   std::optional<ArmSolution> best;
-  const Isometry3 T_pre = T_base_grasp * Isometry3(Eigen::Translation3d(0, 0, -pregrasp_distance));
   for (Arm arm : {Arm::Left, Arm::Right}) {
-    const IkResult grasp = solveIk(robot, ws, arm, T_base_grasp, ik);
-    if (!grasp.solved()) continue;
-    const IkResult pre = solveIk(robot, ws, arm, T_pre, ik, &grasp.q);
-    if (!pre.solved()) continue;
-    const double margin = std::min(jointLimitMargin(robot, arm, grasp.q), jointLimitMargin(robot, arm, pre.q));
-    if (!best || margin > best->margin) best = ArmSolution{arm, pre.q, grasp.q, margin};
+    const auto sol = reachWithArm(robot, ws, arm, T_base_grasp, pregrasp_distance, ik);
+    if (sol && (!best || sol->margin > best->margin)) best = sol;
   }
   return best;
 }

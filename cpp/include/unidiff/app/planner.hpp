@@ -1,6 +1,7 @@
 #pragma once
 // The planning stages after grounding: part-guided (or baseline) diffusion
-// on the grounded clouds, then single-arm selection, into a Result. Holds the
+// on the grounded clouds, then single-arm selection or, for a dual-arm task,
+// diffusion per region and pair selection, into a Result. Holds the
 // loaded models so that a channel server loads them once.
 #include <cstdint>
 #include <filesystem>
@@ -13,6 +14,8 @@
 #include "unidiff/grounding/grounding.hpp"
 #include "unidiff/io/result.hpp"
 #include "unidiff/robot/robot_model.hpp"
+#include "unidiff/selection/single_arm.hpp"
+#include "unidiff/energy/energy_cloud.hpp"
 
 namespace unidiff {
 
@@ -40,6 +43,20 @@ class GraspPlanner {
 
  private:
   GraspPlanner(const std::filesystem::path& weights, GripperModel gripper);
+
+  /// The samples of one target region (part-guided, or unconstrained for the
+  /// baselines) in the base frame, and the candidates the method keeps.
+  struct Sampled {
+    std::vector<SampledGrasp> all;
+    std::vector<Candidate> candidates;
+    long on_part = 0;
+  };
+  Sampled sample(const EnergyCloud& P, const Cloud& target, const Normalisation& norm, const PlannerConfig& cfg,
+                 std::uint64_t seed) const;
+  GraspResult graspResult(const Candidate& c, const ArmSolution& sol, const Camera& camera,
+                          const std::vector<Eigen::Vector3d>& object, int part) const;
+  void planDual(const GroundedScene& g, const Camera& camera, const PlannerConfig& cfg, std::uint64_t seed, Result& r,
+                StageTimer& timer, std::vector<SampledGrasp>* samples) const;
 
   GraspEnergy energy_;
   RobotModel robot_;

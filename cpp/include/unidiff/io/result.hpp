@@ -38,6 +38,7 @@ struct Result {
   std::vector<std::pair<std::string, long long>> candidates;  ///< count after each stage
   std::vector<std::pair<std::string, double>> timing_ms;      ///< per stage
   Json grounding = Json::object();  ///< what grounding produced (point counts, regions)
+  Json selection = Json::object();  ///< what the selection measured (dual arm: the pair's epsilon and distance)
 };
 
 Json toJson(const Result& r);

@@ -15,6 +15,12 @@ namespace unidiff {
 struct PadContactConfig {
   double patch_tolerance = 0.003;  ///< m; points this close to the first-touch plane form the contact patch (pad compliance)
   int max_patch_points = 4;         ///< contacts kept per pad (spread over the patch) for the wrench hull
+  /// Normals of an observed cloud are only known up to sign where the view
+  /// grazes the surface (the silhouettes, where pads touch): when set, each
+  /// normal is taken with the sign that faces the pad pressing on it, so
+  /// only the tangent plane of the estimate matters. Off for mesh samples,
+  /// whose outward normals are exact.
+  bool orient_to_pads = false;
 };
 
 struct PadContacts {

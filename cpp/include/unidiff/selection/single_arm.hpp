@@ -22,8 +22,8 @@ struct SelectionConfig {
 
 struct Candidate {
   Isometry3 T_base_grasp = Isometry3::Identity();
-  double energy = 0;  ///< E(H, 0, P)
-  double width = 0;   ///< expected pad gap at contact (m)
+  double energy = 0;       ///< E(H, 0, P)
+  double energy_part = 0;  ///< E(H, 0, Pt) of its target region (part-guided sampling only)
 };
 
 struct ArmSolution {
@@ -32,9 +32,14 @@ struct ArmSolution {
   double margin = 0;  ///< joint-limit margin at the grasp (jointLimitMargin)
 };
 
+/// `arm` at the grasp and at its pre-grasp (backed off `pregrasp_distance`
+/// along -z); nullopt when either solve fails. The pre-grasp IK starts from
+/// the grasp solution, so the approach is a short joint-space move.
+std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorkspace& ws, Arm arm,
+                                        const Isometry3& T_base_grasp, double pregrasp_distance, const IkConfig& ik);
+
 /// The arm that reaches both the grasp and its pre-grasp with the larger
-/// joint-limit margin; nullopt when neither does. The pre-grasp IK starts
-/// from the grasp solution, so the approach is a short joint-space move.
+/// joint-limit margin; nullopt when neither does.
 std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspace& ws, const Isometry3& T_base_grasp,
                                       double pregrasp_distance, const IkConfig& ik);
 

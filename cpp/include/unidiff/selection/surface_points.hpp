@@ -30,4 +30,10 @@ class SurfacePoints {
   std::shared_ptr<pcl::KdTreeFLANN<pcl::PointXYZ>> tree_;
 };
 
+/// An observed cloud as a surface (runtime force closure): each normal by
+/// PCA over the points within `radius` m (PCL), oriented towards
+/// `viewpoint`, the camera, since every surface one view sees faces it;
+/// labels -1. Points with fewer than 3 neighbours are dropped.
+SurfacePoints estimateSurface(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& viewpoint, double radius);
+
 }  // namespace unidiff

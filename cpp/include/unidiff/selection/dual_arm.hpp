@@ -1,0 +1,92 @@
+#pragma once
+// Dual-arm pair selection, the paper's filter chain made robot-aware. Each
+// arm has its own candidates (part-guided samples on its target region). Per
+// arm, before any pairing: the energy filter (E(H,0,P) < delta and
+// E(H,0,Pt_i) < delta), the open gripper clear of the scene cloud, then IK
+// for that arm in order of increasing E(H,0,P) until `pair_candidates`
+// reachable grasps are kept (the two arms are pruned in parallel). Pairs of
+// the kept grasps are then visited in order of decreasing distance between
+// the gripper centres; the first pair whose grippers stay apart (FCL, all
+// boxes, wrists included, with the collider's dual clearance) and whose four
+// pads hold the object in force closure (Ferrari-Canny epsilon over both
+// grippers' contact patches on the observed surface) wins: it is the widest
+// pair that passes every filter. Pruning to at most pair_candidates^2 pairs
+// and visiting them lazily keeps the pair stage to a few hull computations.
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "unidiff/collision/cloud_collider.hpp"
+#include "unidiff/selection/force_closure.hpp"
+#include "unidiff/selection/pad_contacts.hpp"
+#include "unidiff/selection/single_arm.hpp"
+#include "unidiff/selection/surface_points.hpp"
+
+namespace unidiff {
+
+struct DualArmConfig {
+  int samples_per_arm = 64;    ///< N, diffusion samples per target region
+  double max_energy = -2.0;    ///< delta: both E(H,0,P) and E(H,0,Pt_i) must be below it
+  int pair_candidates = 12;    ///< reachable grasps kept per arm for pairing
+  int max_ik_candidates = 40;  ///< IK is tried on at most this many grasps per arm
+  double normal_radius = 0.01; ///< m; neighbourhood of the surface normals of P
+  ForceClosureConfig force_closure;  ///< friction, cone edges and the epsilon threshold of the pair
+  PadContactConfig contacts{0.003, 4, true};  ///< normals of the observed P are sign-ambiguous at silhouettes
+};
+
+/// What each arm's pruning kept.
+struct ArmFunnel {
+  long energy_ok = 0;       ///< below delta on P and on the region
+  long collision_free = 0;  ///< of those, clear of the scene
+  long ik_tried = 0;
+  long reachable = 0;       ///< kept for pairing (at most pair_candidates)
+};
+
+/// A grasp offered to the pair stage: its pose and its pads' contacts on the object.
+struct PairCandidate {
+  Isometry3 T_base_grasp = Isometry3::Identity();
+  std::vector<Contact> contacts;  ///< both pads' patches (findPadContacts), base frame
+};
+
+struct PairChoice {
+  std::size_t left = 0, right = 0;  ///< indices into the offered left and right grasps
+  double epsilon = 0;   ///< Ferrari-Canny epsilon of the four pads
+  double distance = 0;  ///< m between the gripper centres
+};
+
+struct PairCounts {
+  long pairs = 0;                 ///< left x right
+  long visited = 0;               ///< visited in order of distance until one passed
+  long collision_free = 0;        ///< of the visited, grippers apart
+};
+
+/// The widest pair (distance between the gripper centres) whose open
+/// grippers are at least `clearance` m apart and whose contacts are in force
+/// closure about `centre` (epsilon > fc.min_epsilon); nullopt when none is.
+std::optional<PairChoice> widestStablePair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
+                                           const GripperCollisionModel& model, double clearance,
+                                           const Eigen::Vector3d& centre, double characteristic_length,
+                                           const ForceClosureConfig& fc, PairCounts* counts = nullptr);
+
+struct DualArmPair {
+  std::size_t left = 0, right = 0;  ///< indices into the left and right candidates
+  ArmSolution left_solution, right_solution;
+  double epsilon = 0;
+  double distance = 0;
+};
+
+struct DualArmSelection {
+  std::optional<DualArmPair> pair;
+  ArmFunnel left, right;
+  PairCounts pairs;
+};
+
+/// `left`/`right`: base-frame candidates of each arm; `object`: P as a
+/// surface with normals; `characteristic_length`: m, the torque scale of the
+/// wrench hull (about the object's radius).
+DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::vector<Candidate>& right,
+                               const CloudCollider& scene, const SurfacePoints& object, double characteristic_length,
+                               const RobotModel& robot, double pregrasp_distance, const SelectionConfig& selection,
+                               const DualArmConfig& cfg);
+
+}  // namespace unidiff

@@ -1,0 +1,120 @@
+#include "unidiff/selection/dual_arm.hpp"
+
+#include <algorithm>
+
+#include "unidiff/collision/gripper_pair.hpp"
+
+namespace unidiff {
+
+namespace {
+
+/// One arm's pruning: indices of at most cfg.pair_candidates reachable
+/// grasps (lowest E(H,0,P) first) with their IK solutions.
+struct Kept {
+  std::vector<std::size_t> index;
+  std::vector<ArmSolution> solution;
+  ArmFunnel funnel;
+};
+
+Kept pruneArm(Arm arm, const std::vector<Candidate>& candidates, const CloudCollider& scene, const RobotModel& robot,
+              double pregrasp_distance, const SelectionConfig& selection, const DualArmConfig& cfg) {
+  Kept kept;
+  ArmFunnel& funnel = kept.funnel;
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (candidates[i].energy < cfg.max_energy && candidates[i].energy_part < cfg.max_energy) order.push_back(i);
+  funnel.energy_ok = static_cast<long>(order.size());
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return candidates[a].energy < candidates[b].energy; });
+  const double open = scene.model().gripper().widthMax();
+  KinematicsWorkspace ws(robot);
+  for (std::size_t i : order) {
+    if (scene.collides(candidates[i].T_base_grasp, open)) continue;
+    ++funnel.collision_free;
+    if (static_cast<int>(kept.index.size()) >= cfg.pair_candidates || funnel.ik_tried >= cfg.max_ik_candidates) continue;
+    ++funnel.ik_tried;
+    if (auto sol = reachWithArm(robot, ws, arm, candidates[i].T_base_grasp, pregrasp_distance, selection.ik)) {
+      kept.index.push_back(i);
+      kept.solution.push_back(*sol);
+    }
+  }
+  funnel.reachable = static_cast<long>(kept.index.size());
+  return kept;
+}
+
+}  // namespace
+
+std::optional<PairChoice> widestStablePair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
+                                           const GripperCollisionModel& model, double clearance,
+                                           const Eigen::Vector3d& centre, double characteristic_length,
+                                           const ForceClosureConfig& fc, PairCounts* counts) {
+  PairCounts local;
+  PairCounts& n = counts ? *counts : local;
+  n = {};
+  const GripperModel& gripper = model.gripper();
+  std::vector<PairChoice> pairs;
+  for (std::size_t a = 0; a < left.size(); ++a) {
+    const Eigen::Vector3d ca = left[a].T_base_grasp * gripper.graspCentre();
+    for (std::size_t b = 0; b < right.size(); ++b) {
+      pairs.push_back({a, b, 0.0, (ca - right[b].T_base_grasp * gripper.graspCentre()).norm()});
+    }
+  }
+  n.pairs = static_cast<long>(pairs.size());
+  std::stable_sort(pairs.begin(), pairs.end(), [](const PairChoice& x, const PairChoice& y) { return x.distance > y.distance; });
+  PlacedGripper ga(model), gb(model);
+  const double open = gripper.widthMax();
+  std::vector<Contact> four;
+  for (PairChoice& p : pairs) {
+    ++n.visited;
+    ga.place(left[p.left].T_base_grasp, open);
+    gb.place(right[p.right].T_base_grasp, open);
+    if (grippersCollide(ga, gb, clearance)) continue;
+    ++n.collision_free;
+    four = left[p.left].contacts;
+    four.insert(four.end(), right[p.right].contacts.begin(), right[p.right].contacts.end());
+    p.epsilon = ferrariCannyEpsilon(four, centre, fc.friction, fc.cone_edges, characteristic_length);
+    if (p.epsilon > fc.min_epsilon) return p;
+  }
+  return std::nullopt;
+}
+
+DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::vector<Candidate>& right,
+                               const CloudCollider& scene, const SurfacePoints& object, double characteristic_length,
+                               const RobotModel& robot, double pregrasp_distance, const SelectionConfig& selection,
+                               const DualArmConfig& cfg) {
+  // IK dominates the per-arm pruning and the arms are independent: one thread each.
+  Kept kept[2];
+  const std::vector<Candidate>* side[2] = {&left, &right};
+#pragma omp parallel for num_threads(2) schedule(static, 1)
+  for (int a = 0; a < 2; ++a) {
+    kept[a] = pruneArm(a == 0 ? Arm::Left : Arm::Right, *side[a], scene, robot, pregrasp_distance, selection, cfg);
+  }
+  DualArmSelection out;
+  out.left = kept[0].funnel;
+  out.right = kept[1].funnel;
+
+  const GripperModel& gripper = scene.model().gripper();
+  std::vector<PairCandidate> offered[2];
+  for (int a = 0; a < 2; ++a) {
+    for (std::size_t i : kept[a].index) {
+      const Isometry3& T = (*side[a])[i].T_base_grasp;
+      const PadContacts pc = findPadContacts(gripper, object, T, gripper.widthMax(), cfg.contacts);
+      PairCandidate c{T, pc.plus};
+      c.contacts.insert(c.contacts.end(), pc.minus.begin(), pc.minus.end());
+      offered[a].push_back(std::move(c));
+    }
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < object.size(); ++i) centroid += object.point(i);
+  if (object.size() > 0) centroid /= static_cast<double>(object.size());
+
+  const auto choice = widestStablePair(offered[0], offered[1], scene.model(), scene.config().dual_clearance, centroid,
+                                       characteristic_length, cfg.force_closure, &out.pairs);
+  if (choice) {
+    out.pair = DualArmPair{kept[0].index[choice->left], kept[1].index[choice->right], kept[0].solution[choice->left],
+                           kept[1].solution[choice->right], choice->epsilon, choice->distance};
+  }
+  return out;
+}
+
+}  // namespace unidiff
