@@ -118,6 +118,28 @@ TEST_F(Cli, DualModeWithTwoMasksReportsTwoRegions) {
   EXPECT_EQ(res["mode"], "dual");
   EXPECT_EQ(res["grounding"]["regions"]["split"], "semantic");
   EXPECT_GT(res["grounding"]["regions"]["left_points"].get<int>(), 20);
+  // Diffusion per region (--dual.samples-per-arm), then the pair stage's funnel.
+  EXPECT_EQ(res["candidates"]["left.samples"].get<int>(), 64);
+  EXPECT_EQ(res["candidates"]["right.samples"].get<int>(), 64);
+  EXPECT_LE(res["candidates"]["pairs_visited"].get<int>(), res["candidates"]["pairs"].get<int>());
+  ASSERT_TRUE(res["status"] == "ok" || res["status"] == "no_grasp") << res.dump();
+  if (res["status"] == "ok") {
+    ASSERT_EQ(res["grasps"].size(), 2u);
+    EXPECT_EQ(res["grasps"][0]["arm"], "left");
+    EXPECT_EQ(res["grasps"][1]["arm"], "right");
+    EXPECT_GT(res["selection"]["pair_epsilon"].get<double>(), 1e-3);
+  } else {
+    EXPECT_FALSE(res["reason"].get<std::string>().empty());
+  }
+  std::printf("dual on the box scene: %s\n", res["status"].get<std::string>().c_str());
+}
+
+TEST_F(Cli, DualModeRefusesTheSingleArmBaselines) {
+  cv::imwrite((dir / "left.png").string(), labelMask(halfScene(), {2}));
+  cv::imwrite((dir / "right.png").string(), labelMask(halfScene(), {4}));
+  expectInputError(grasp({"--task", (dir / "task.json").string(), "--mode", "dual", "--mask", (dir / "left.png").string(),
+                          "--mask", (dir / "right.png").string(), "--method", "filter"}),
+                   "--method", "part-guided only");
 }
 
 TEST_F(Cli, HelpListsTheFlagsAndTheTunablesWithDefaults) {

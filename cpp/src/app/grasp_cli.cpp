@@ -145,6 +145,9 @@ int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanne
   if (o.samples > 0) cfg.diffusion.samples = o.samples;
   if (cfg.diffusion.samples <= 0) throw InputError("--diffusion.samples", "must be positive");
   cfg.method = parseGraspMethod(o.method);
+  if (in.mode == ArmMode::Dual && cfg.method != GraspMethod::PartGuided) {
+    throw InputError("--method", std::string("dual-arm tasks are planned part-guided only, not '") + o.method + "'");
+  }
   cfg.collision.validate();
   const std::filesystem::path out(o.out);
   requireOutputFolder(out);  // refuse bad output paths before any work

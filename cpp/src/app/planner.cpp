@@ -8,7 +8,6 @@
 #include "unidiff/selection/part_hit.hpp"
 #include "unidiff/selection/single_arm.hpp"
 #include "unidiff/selection/surface_points.hpp"
-#include "unidiff/common/error.hpp"
 
 namespace unidiff {
 
@@ -147,13 +146,11 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
 void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const PlannerConfig& cfg, std::uint64_t seed,
                             Result& r, StageTimer& timer, std::vector<SampledGrasp>* samples) const {
   if (!g.regions) throw std::logic_error("planDual: the grounded scene has no dual-arm regions");
-  if (cfg.method != GraspMethod::PartGuided) {
-    throw InputError("--method", std::string("dual-arm tasks are planned part-guided only, not '") + toString(cfg.method) + "'");
-  }
   const Normalisation norm = Normalisation::fromObject(g.object, energy_.info().scale_m);
   const EnergyCloud P = EnergyCloud::prepare(g.object, norm, energy_.info());
   PlannerConfig per_arm = cfg;
   per_arm.diffusion.samples = cfg.dual.samples_per_arm;
+  per_arm.method = GraspMethod::PartGuided;
   Sampled left = sample(P, g.regions->left, norm, per_arm, regionSeed(seed, 0));
   Sampled right = sample(P, g.regions->right, norm, per_arm, regionSeed(seed, 1));
   timer.mark("diffusion");

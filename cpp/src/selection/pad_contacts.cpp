@@ -111,8 +111,11 @@ PadContacts findPadContacts(const GripperModel& gripper, const SurfacePoints& su
   const Eigen::Vector3d y_base = T_base_grasp.linear().col(1);
   for (std::size_t i = 0; i < local.size(); ++i) {
     const double facing = surface.normal(static_cast<std::size_t>(index[i])).dot(y_base);
-    if (plus_y[i] >= y_max - cfg.patch_tolerance && (facing > 0 || cfg.orient_to_pads)) plus.push_back(static_cast<int>(i));
-    if (minus_y[i] <= y_min + cfg.patch_tolerance && (facing < 0 || cfg.orient_to_pads)) minus.push_back(static_cast<int>(i));
+    // Oriented to the pads, a sign-ambiguous normal faces whichever pad presses on it, unless it is square to both.
+    const bool faces_plus = cfg.orient_to_pads ? facing != 0 : facing > 0;
+    const bool faces_minus = cfg.orient_to_pads ? facing != 0 : facing < 0;
+    if (plus_y[i] >= y_max - cfg.patch_tolerance && faces_plus) plus.push_back(static_cast<int>(i));
+    if (minus_y[i] <= y_min + cfg.patch_tolerance && faces_minus) minus.push_back(static_cast<int>(i));
   }
   auto all_on_pad = [&](const std::vector<int>& members) {
     return std::all_of(members.begin(), members.end(), [&](int m) { return on_pad[static_cast<std::size_t>(m)]; });

@@ -55,6 +55,8 @@ class GraspPlanner {
                  std::uint64_t seed) const;
   GraspResult graspResult(const Candidate& c, const ArmSolution& sol, const Camera& camera,
                           const std::vector<Eigen::Vector3d>& object, int part) const;
+  /// Dual-arm tasks: part-guided diffusion on each region, then selectDualArm
+  /// (cfg.method is not consulted: the baselines are single-arm).
   void planDual(const GroundedScene& g, const Camera& camera, const PlannerConfig& cfg, std::uint64_t seed, Result& r,
                 StageTimer& timer, std::vector<SampledGrasp>* samples) const;
 

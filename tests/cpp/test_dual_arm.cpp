@@ -1,0 +1,146 @@
+// Dual-arm pair selection on hand-made cases: surface normals of an observed
+// cloud, contacts with sign-ambiguous normals, and the widest pair that is
+// collision-free and in force closure.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "unidiff/collision/gripper_collision_model.hpp"
+#include "unidiff/selection/dual_arm.hpp"
+
+using namespace unidiff;
+
+namespace {
+
+/// Points on an axis-aligned box, `step` apart, with normals outward (sign +1) or inward (-1).
+SurfacePoints boxSurface(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double step, double sign = 1.0) {
+  std::vector<Eigen::Vector3d> p, n;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    for (int side = 0; side < 2; ++side) {
+      for (double u = lo[a]; u <= hi[a] + 1e-9; u += step) {
+        for (double v = lo[b]; v <= hi[b] + 1e-9; v += step) {
+          Eigen::Vector3d q, nn = Eigen::Vector3d::Zero();
+          q[axis] = side ? hi[axis] : lo[axis];
+          q[a] = u;
+          q[b] = v;
+          nn[axis] = sign * (side ? 1.0 : -1.0);
+          p.push_back(q);
+          n.push_back(nn);
+        }
+      }
+    }
+  }
+  return SurfacePoints(p, n, std::vector<int>(p.size(), 0));
+}
+
+/// A gripper approaching straight down (-z of the base) with its grasp centre
+/// at `centre`, the pads closing along base x.
+Isometry3 topGrasp(const GripperModel& g, const Eigen::Vector3d& centre) {
+  Isometry3 T = Isometry3::Identity();
+  // grasp z (approach) = base -z, grasp y (closing) = base x.
+  T.linear().col(0) = Eigen::Vector3d(0, 1, 0);
+  T.linear().col(1) = Eigen::Vector3d(1, 0, 0);
+  T.linear().col(2) = Eigen::Vector3d(0, 0, -1);
+  T.translation() = centre - T.linear() * g.graspCentre();
+  return T;
+}
+
+}  // namespace
+
+TEST(EstimateSurface, NormalsOfAnObservedBoxFaceTheCamera) {
+  // The top and the front (-x) face of a 10 cm box, seen from a camera up and in front of it.
+  std::vector<Eigen::Vector3d> pts;
+  for (double u = -0.05; u <= 0.05 + 1e-9; u += 0.004)
+    for (double v = -0.05; v <= 0.05 + 1e-9; v += 0.004) {
+      pts.emplace_back(u, v, 0.05);   // top
+      pts.emplace_back(-0.05, u, v);  // front
+    }
+  const SurfacePoints s = estimateSurface(pts, Eigen::Vector3d(-1.0, 0.0, 1.0), 0.01);
+  ASSERT_EQ(s.size(), pts.size());
+  int top_ok = 0, front_ok = 0, top = 0, front = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Eigen::Vector3d& p = s.point(i);
+    if (std::abs(p.z() - 0.05) < 1e-9 && p.x() > -0.045) top_ok += s.normal(i).z() > 0.99, ++top;
+    if (std::abs(p.x() + 0.05) < 1e-9 && p.z() < 0.045) front_ok += s.normal(i).x() < -0.99, ++front;
+  }
+  EXPECT_EQ(top_ok, top);
+  EXPECT_EQ(front_ok, front);
+}
+
+TEST(PadContacts, SignAmbiguousNormalsAreOrientedToThePads) {
+  const GripperModel g = GripperModel::loadDefault();
+  const Eigen::Vector3d c = g.graspCentre();
+  // A 2 cm thick block between the pads whose normals all point inwards, as a PCA estimate may.
+  const SurfacePoints inward = boxSurface(c - Eigen::Vector3d(0.015, 0.01, 0.015), c + Eigen::Vector3d(0.015, 0.01, 0.015), 0.001, -1.0);
+  const PadContacts strict = findPadContacts(g, inward, Isometry3::Identity(), g.widthMax());
+  EXPECT_TRUE(strict.plus.empty());  // no surface faces the +y pad
+  PadContactConfig cfg;
+  cfg.orient_to_pads = true;
+  const PadContacts oriented = findPadContacts(g, inward, Isometry3::Identity(), g.widthMax(), cfg);
+  ASSERT_FALSE(oriented.plus.empty());
+  ASSERT_FALSE(oriented.minus.empty());
+  for (const Contact& k : oriented.plus) EXPECT_NEAR(k.normal.y(), -1.0, 1e-12);  // the +y pad pushes along -y
+  for (const Contact& k : oriented.minus) EXPECT_NEAR(k.normal.y(), 1.0, 1e-12);
+  EXPECT_NEAR(oriented.width, 0.02, 1e-9);
+}
+
+class WidestPair : public ::testing::Test {
+ protected:
+  // A bar 2 x 40 x 2 cm along base y; one point contact per pad, so no single
+  // gripper is in force closure on its own (two point contacts), but two
+  // grippers far apart along the bar are.
+  WidestPair()
+      : model(GripperModel::loadDefault()),
+        bar(boxSurface(Eigen::Vector3d(-0.01, -0.2, -0.01), Eigen::Vector3d(0.01, 0.2, 0.01), 0.002)) {
+    contacts.max_patch_points = 1;
+  }
+  PairCandidate at(double y) const {
+    const Isometry3 T = topGrasp(model.gripper(), Eigen::Vector3d(0, y, 0));
+    const PadContacts pc = findPadContacts(model.gripper(), bar, T, model.gripper().widthMax(), contacts);
+    PairCandidate c{T, pc.plus};
+    c.contacts.insert(c.contacts.end(), pc.minus.begin(), pc.minus.end());
+    return c;
+  }
+  std::optional<PairChoice> choose(const std::vector<PairCandidate>& l, const std::vector<PairCandidate>& r,
+                                   double clearance = 0.01) {
+    return widestStablePair(l, r, model, clearance, Eigen::Vector3d::Zero(), 0.2, ForceClosureConfig{}, &counts);
+  }
+  GripperCollisionModel model;
+  SurfacePoints bar;
+  PadContactConfig contacts;
+  PairCounts counts;
+};
+
+TEST_F(WidestPair, TwoPointContactGrippersAloneAreNotInForceClosureTogetherTheyAre) {
+  const PairCandidate a = at(0.18), b = at(-0.18);
+  ASSERT_EQ(a.contacts.size(), 2u);
+  ASSERT_EQ(b.contacts.size(), 2u);
+  EXPECT_EQ(ferrariCannyEpsilon(a.contacts, Eigen::Vector3d::Zero(), 0.5, 8, 0.2), 0.0);
+  std::vector<Contact> four = a.contacts;
+  four.insert(four.end(), b.contacts.begin(), b.contacts.end());
+  EXPECT_GT(ferrariCannyEpsilon(four, Eigen::Vector3d::Zero(), 0.5, 8, 0.2), 1e-3);
+}
+
+TEST_F(WidestPair, TheWidestPairHoldingTheObjectWinsAPairInTheAirDoesNot) {
+  // Right candidates: beyond the bar's end (touches nothing, the widest), at
+  // the far end, near the middle.
+  const auto choice = choose({at(0.18)}, {at(-0.26), at(-0.18), at(-0.05)});
+  ASSERT_TRUE(choice.has_value());
+  EXPECT_EQ(choice->left, 0u);
+  EXPECT_EQ(choice->right, 1u);
+  EXPECT_NEAR(choice->distance, 0.36, 1e-9);
+  EXPECT_GT(choice->epsilon, 1e-3);
+  EXPECT_EQ(counts.pairs, 3);
+  EXPECT_EQ(counts.visited, 2);  // the pair in the air, then the winner; the narrow one is never evaluated
+}
+
+TEST_F(WidestPair, GrippersTooCloseCollideAndNoPairIsLeft) {
+  // 4 cm apart along the bar: the 4.2 cm wide pads overlap.
+  EXPECT_FALSE(choose({at(0.02)}, {at(-0.02)}).has_value());
+  EXPECT_EQ(counts.collision_free, 0);
+  // Far apart but a clearance wider than the bar: every pair collides.
+  EXPECT_FALSE(choose({at(0.18)}, {at(-0.18)}, 0.5).has_value());
+  EXPECT_EQ(counts.collision_free, 0);
+  EXPECT_TRUE(choose({at(0.18)}, {at(-0.18)}, 0.01).has_value());
+}
