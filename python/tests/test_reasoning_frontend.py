@@ -9,6 +9,7 @@ from pathlib import Path
 
 from unidiffgrasp import cli
 from unidiffgrasp.messages import load_task
+from unidiffgrasp.bench.judge import judge_grasps
 from unidiffgrasp.reasoning.frontend import grasp_exe
 
 REPO = Path(__file__).resolve().parents[2]
@@ -110,20 +111,27 @@ def test_bad_inputs_are_one_line_errors(tmp_path, capsys):
         assert rc == 2 and err.count("\n") == 1 and what in err, (args, err)
 
 
-def test_run_writes_the_task_runs_the_binary_and_reports_its_status(pot_scene, tmp_path, capsys):
+def test_from_a_sentence_to_a_two_handle_grasp_pair_on_the_pot(pot_scene, tmp_path, capsys):
     grasp_exe()  # fails with the build hint when the binary is missing
     scene_dir, _ = pot_scene
     out = tmp_path / "run"
     rc, stdout, err = run_cli(["run", "I'd like to stew some soup", "--scene", scene_dir, "--out", out], capsys)
     assert rc == 0, err
     result = json.loads((out / "result.json").read_text())
-    assert result["status"] == "no_grasp" and result["mode"] == "dual"  # dual-arm selection: issue 7
+    assert result["status"] == "ok" and result["mode"] == "dual", result.get("reason")
     assert result["grounding"]["regions"]["split"] == "semantic"
+    assert [g["arm"] for g in result["grasps"][:2]] == ["left", "right"]
+    assert result["selection"]["pair_epsilon"] > 1e-3
+    # Judged on the scene's ground truth: the left gripper on the left handle,
+    # the right one on the right handle (collision-freeness against the mesh
+    # is a benchmark figure: python -m unidiffgrasp.bench.dual_arm).
+    verdict = judge_grasps(scene_dir, result, part_reach=0.02)
+    assert verdict["part_hit"], verdict
     assert (out / "render.png").is_file()
     task = load_task(out / "task.json")
     assert task.parts == ["handle_left", "handle_right"] and task.id == result["id"]
     assert "pot: handle_left + handle_right, dual" in stdout
-    assert "no_grasp: dual-arm pair selection is not built yet" in stdout
+    assert "status       ok: 2 grasp(s), selected:" in stdout
     assert str(out / "render.png") in stdout and "timing" in stdout
     assert len(stdout.splitlines()) <= 24  # one screen
 

@@ -139,7 +139,7 @@ TEST_F(Cli, DualModeRefusesTheSingleArmBaselines) {
   cv::imwrite((dir / "right.png").string(), labelMask(halfScene(), {4}));
   expectInputError(grasp({"--task", (dir / "task.json").string(), "--mode", "dual", "--mask", (dir / "left.png").string(),
                           "--mask", (dir / "right.png").string(), "--method", "filter"}),
-                   "--method", "part-guided only");
+                   "--method", "take part-guided or random-regions");
 }
 
 TEST_F(Cli, HelpListsTheFlagsAndTheTunablesWithDefaults) {

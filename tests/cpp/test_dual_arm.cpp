@@ -98,7 +98,7 @@ class WidestPair : public ::testing::Test {
   PairCandidate at(double y) const {
     const Isometry3 T = topGrasp(model.gripper(), Eigen::Vector3d(0, y, 0));
     const PadContacts pc = findPadContacts(model.gripper(), bar, T, model.gripper().widthMax(), contacts);
-    PairCandidate c{T, pc.plus};
+    PairCandidate c{T, 0.0, pc.plus};
     c.contacts.insert(c.contacts.end(), pc.minus.begin(), pc.minus.end());
     return c;
   }

@@ -18,10 +18,11 @@ namespace unidiff {
 enum class GraspMethod {
   Object,      ///< unconstrained on P, best energy (GroundedSAM + GraspNet-like)
   Filter,      ///< unconstrained on P, keep samples on Pt, best energy (ThinkGrasp-like)
-  PartGuided,  ///< part-guided diffusion (ours)
+  PartGuided,  ///< part-guided diffusion (ours; single and dual arm)
+  RandomRegions,  ///< dual arm: two random FPS+KNN regions on P, the lowest-energy pair (the paper's Table 2 baseline)
 };
 const char* toString(GraspMethod m);
-/// "object" | "filter" | "part-guided"; throws InputError("--method") otherwise.
+/// "object" | "filter" | "part-guided" | "random-regions"; throws InputError("--method") otherwise.
 GraspMethod parseGraspMethod(const std::string& text);
 
 struct PlannerConfig {

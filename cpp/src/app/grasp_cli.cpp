@@ -145,8 +145,13 @@ int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanne
   if (o.samples > 0) cfg.diffusion.samples = o.samples;
   if (cfg.diffusion.samples <= 0) throw InputError("--diffusion.samples", "must be positive");
   cfg.method = parseGraspMethod(o.method);
-  if (in.mode == ArmMode::Dual && cfg.method != GraspMethod::PartGuided) {
-    throw InputError("--method", std::string("dual-arm tasks are planned part-guided only, not '") + o.method + "'");
+  const bool dual_method = cfg.method == GraspMethod::PartGuided || cfg.method == GraspMethod::RandomRegions;
+  const bool single_method = cfg.method != GraspMethod::RandomRegions;
+  if (in.mode == ArmMode::Dual && !dual_method) {
+    throw InputError("--method", "dual-arm tasks take part-guided or random-regions, not '" + o.method + "'");
+  }
+  if (in.mode == ArmMode::Single && !single_method) {
+    throw InputError("--method", "random-regions is a dual-arm baseline; single-arm tasks take object, filter, part-guided");
   }
   cfg.collision.validate();
   const std::filesystem::path out(o.out);

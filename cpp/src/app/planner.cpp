@@ -117,6 +117,7 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   }
   const Normalisation norm = Normalisation::fromObject(g.object, energy_.info().scale_m);
   const EnergyCloud P = EnergyCloud::prepare(g.object, norm, energy_.info());
+  const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
   Sampled s = sample(P, g.parts.front(), norm, cfg, seed);
   timer.mark("diffusion");
   const std::vector<Candidate>& candidates = s.candidates;
@@ -139,7 +140,7 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
                                              : "no collision-free candidate is reachable by either arm";
     return;
   }
-  r.grasps.push_back(graspResult(candidates[*sel.chosen], *sel.solution, camera, finitePoints(g.object), 0));
+  r.grasps.push_back(graspResult(candidates[*sel.chosen], *sel.solution, camera, object, 0));
   r.status = ResultStatus::Ok;
 }
 
@@ -151,19 +152,21 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   PlannerConfig per_arm = cfg;
   per_arm.diffusion.samples = cfg.dual.samples_per_arm;
   per_arm.method = GraspMethod::PartGuided;
-  Sampled left = sample(P, g.regions->left, norm, per_arm, regionSeed(seed, 0));
-  Sampled right = sample(P, g.regions->right, norm, per_arm, regionSeed(seed, 1));
+  const bool baseline = cfg.method == GraspMethod::RandomRegions;
+  const Regions regions = baseline ? randomFpsKnnRegions(g.object, cfg.dual.baseline_region_points, seed) : *g.regions;
+  const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
+  Sampled left = sample(P, regions.left, norm, per_arm, regionSeed(seed, 0));
+  Sampled right = sample(P, regions.right, norm, per_arm, regionSeed(seed, 1));
   timer.mark("diffusion");
 
   std::vector<Candidate> both = left.candidates;
   both.insert(both.end(), right.candidates.begin(), right.candidates.end());
   const CloudCollider scene(collision_model_, cropToGrippers(g.scene, both, gripper()), cfg.collision);
   timer.mark("scene_collider");
-  const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
   const SurfacePoints surface = estimateSurface(object, camera.T_base_camera.translation(), cfg.dual.normal_radius);
   timer.mark("surface_normals");
   const DualArmSelection sel = selectDualArm(left.candidates, right.candidates, scene, surface, halfDiagonal(object),
-                                             robot_, gripper().pregraspDistance(), cfg.selection, cfg.dual);
+                                             robot_, gripper().pregraspDistance(), cfg.selection, cfg.dual, !baseline);
   timer.mark("selection");
 
   const std::pair<const char*, const Sampled*> arms[] = {{"left", &left}, {"right", &right}};
@@ -202,7 +205,10 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   const DualArmPair& p = *sel.pair;
   r.grasps.push_back(graspResult(left.candidates[p.left], p.left_solution, camera, object, 0));
   r.grasps.push_back(graspResult(right.candidates[p.right], p.right_solution, camera, object, 1));
-  r.selection = {{"pair_epsilon", p.epsilon}, {"pair_distance_m", p.distance},
+  r.selection = {{"rule", baseline ? "lowest_energy" : "widest_in_force_closure"},
+                 {"regions", toString(regions.split)},
+                 {"pair_epsilon", p.epsilon},
+                 {"pair_distance_m", p.distance},
                  {"friction", cfg.dual.force_closure.friction}};
   r.status = ResultStatus::Ok;
 }

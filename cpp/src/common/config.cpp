@@ -9,14 +9,15 @@ const char* toString(GraspMethod m) {
     case GraspMethod::Object: return "object";
     case GraspMethod::Filter: return "filter";
     case GraspMethod::PartGuided: return "part-guided";
+    case GraspMethod::RandomRegions: return "random-regions";
   }
   return "?";
 }
 
 GraspMethod parseGraspMethod(const std::string& text) {
-  for (GraspMethod m : {GraspMethod::Object, GraspMethod::Filter, GraspMethod::PartGuided})
+  for (GraspMethod m : {GraspMethod::Object, GraspMethod::Filter, GraspMethod::PartGuided, GraspMethod::RandomRegions})
     if (text == toString(m)) return m;
-  throw InputError("--method", "'" + text + "' is not one of object, filter, part-guided");
+  throw InputError("--method", "'" + text + "' is not one of object, filter, part-guided, random-regions");
 }
 
 void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
@@ -73,6 +74,7 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   addu("pair-candidates", u.pair_candidates, "reachable grasps kept per arm before pairing");
   addu("max-ik-candidates", u.max_ik_candidates, "IK is tried on at most this many grasps per arm");
   addu("normal-radius", u.normal_radius, "m; neighbourhood of the surface normals of P (contacts)");
+  addu("baseline-region-points", u.baseline_region_points, "points per region of --method random-regions (FPS centre + KNN)");
   addu("friction", u.force_closure.friction, "friction coefficient at the pads (force closure)");
   addu("min-epsilon", u.force_closure.min_epsilon, "the pair is in force closure when its Ferrari-Canny epsilon exceeds this");
 }

@@ -44,10 +44,14 @@ Kept pruneArm(Arm arm, const std::vector<Candidate>& candidates, const CloudColl
 
 }  // namespace
 
-std::optional<PairChoice> widestStablePair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
-                                           const GripperCollisionModel& model, double clearance,
-                                           const Eigen::Vector3d& centre, double characteristic_length,
-                                           const ForceClosureConfig& fc, PairCounts* counts) {
+namespace {
+
+/// Every left x right pair, visited in `order`; the first collision-free one
+/// that `accept` takes wins (accept may fill in its epsilon).
+template <class Order, class Accept>
+std::optional<PairChoice> firstPair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
+                                    const GripperCollisionModel& model, double clearance, PairCounts* counts,
+                                    Order order, Accept accept) {
   PairCounts local;
   PairCounts& n = counts ? *counts : local;
   n = {};
@@ -60,28 +64,49 @@ std::optional<PairChoice> widestStablePair(const std::vector<PairCandidate>& lef
     }
   }
   n.pairs = static_cast<long>(pairs.size());
-  std::stable_sort(pairs.begin(), pairs.end(), [](const PairChoice& x, const PairChoice& y) { return x.distance > y.distance; });
+  std::stable_sort(pairs.begin(), pairs.end(), order);
   PlacedGripper ga(model), gb(model);
   const double open = gripper.widthMax();
-  std::vector<Contact> four;
   for (PairChoice& p : pairs) {
     ++n.visited;
     ga.place(left[p.left].T_base_grasp, open);
     gb.place(right[p.right].T_base_grasp, open);
     if (grippersCollide(ga, gb, clearance)) continue;
     ++n.collision_free;
-    four = left[p.left].contacts;
-    four.insert(four.end(), right[p.right].contacts.begin(), right[p.right].contacts.end());
-    p.epsilon = ferrariCannyEpsilon(four, centre, fc.friction, fc.cone_edges, characteristic_length);
-    if (p.epsilon > fc.min_epsilon) return p;
+    if (accept(p)) return p;
   }
   return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<PairChoice> lowestEnergyPair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
+                                           const GripperCollisionModel& model, double clearance, PairCounts* counts) {
+  auto energy = [&](const PairChoice& p) { return left[p.left].energy + right[p.right].energy; };
+  return firstPair(
+      left, right, model, clearance, counts, [&](const PairChoice& x, const PairChoice& y) { return energy(x) < energy(y); },
+      [](PairChoice&) { return true; });
+}
+
+std::optional<PairChoice> widestStablePair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
+                                           const GripperCollisionModel& model, double clearance,
+                                           const Eigen::Vector3d& centre, double characteristic_length,
+                                           const ForceClosureConfig& fc, PairCounts* counts) {
+  std::vector<Contact> four;
+  return firstPair(
+      left, right, model, clearance, counts, [](const PairChoice& x, const PairChoice& y) { return x.distance > y.distance; },
+      [&](PairChoice& p) {
+        four = left[p.left].contacts;
+        four.insert(four.end(), right[p.right].contacts.begin(), right[p.right].contacts.end());
+        p.epsilon = ferrariCannyEpsilon(four, centre, fc.friction, fc.cone_edges, characteristic_length);
+        return p.epsilon > fc.min_epsilon;
+      });
 }
 
 DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::vector<Candidate>& right,
                                const CloudCollider& scene, const SurfacePoints& object, double characteristic_length,
                                const RobotModel& robot, double pregrasp_distance, const SelectionConfig& selection,
-                               const DualArmConfig& cfg) {
+                               const DualArmConfig& cfg, bool widest) {
   // IK dominates the per-arm pruning and the arms are independent: one thread each.
   Kept kept[2];
   const std::vector<Candidate>* side[2] = {&left, &right};
@@ -99,7 +124,7 @@ DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::ve
     for (std::size_t i : kept[a].index) {
       const Isometry3& T = (*side[a])[i].T_base_grasp;
       const PadContacts pc = findPadContacts(gripper, object, T, gripper.widthMax(), cfg.contacts);
-      PairCandidate c{T, pc.plus};
+      PairCandidate c{T, (*side[a])[i].energy, pc.plus};
       c.contacts.insert(c.contacts.end(), pc.minus.begin(), pc.minus.end());
       offered[a].push_back(std::move(c));
     }
@@ -108,11 +133,21 @@ DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::ve
   for (std::size_t i = 0; i < object.size(); ++i) centroid += object.point(i);
   if (object.size() > 0) centroid /= static_cast<double>(object.size());
 
-  const auto choice = widestStablePair(offered[0], offered[1], scene.model(), scene.config().dual_clearance, centroid,
-                                       characteristic_length, cfg.force_closure, &out.pairs);
+  const double clearance = scene.config().dual_clearance;
+  const auto choice = widest ? widestStablePair(offered[0], offered[1], scene.model(), clearance, centroid,
+                                                characteristic_length, cfg.force_closure, &out.pairs)
+                             : lowestEnergyPair(offered[0], offered[1], scene.model(), clearance, &out.pairs);
   if (choice) {
+    // The baseline's rule ignores force closure; its pair's epsilon is still measured, for comparison.
+    const double epsilon = widest ? choice->epsilon : [&] {
+      std::vector<Contact> four = offered[0][choice->left].contacts;
+      const auto& r = offered[1][choice->right].contacts;
+      four.insert(four.end(), r.begin(), r.end());
+      return ferrariCannyEpsilon(four, centroid, cfg.force_closure.friction, cfg.force_closure.cone_edges,
+                                 characteristic_length);
+    }();
     out.pair = DualArmPair{kept[0].index[choice->left], kept[1].index[choice->right], kept[0].solution[choice->left],
-                           kept[1].solution[choice->right], choice->epsilon, choice->distance};
+                           kept[1].solution[choice->right], epsilon, choice->distance};
   }
   return out;
 }

@@ -2,14 +2,10 @@
 
 Each trial renders a new scene (``unidiffgrasp scene``: a new object
 instance, pose, distractors and camera noise), runs ``unidiff_grasp`` once
-per method on it, and judges the chosen grasp against the ground truth:
-
-* part hit: the grasp centre (midway between the pads, 18.5 mm behind the
-  fingertips) lies on the target part: the nearest point of the target
-  object's surface is on that part and within ``--part-reach`` (20 mm);
-* CFR: the open gripper does not intersect the object's ground-truth mesh
-  (FCL, the labeller's collision check on the mesh);
-* sample efficiency: the share of all samples whose centre lands on Pt.
+per method on it, and judges the chosen grasp against the ground truth
+(``judge.py``): part hit (the grasp centre on the target part, within
+``--part-reach``), CFR (the open gripper clear of the ground-truth mesh), and
+sample efficiency (the share of all samples whose centre lands on Pt).
 
 A trial without a grasp (status no_grasp) counts as a miss for both. GSR
 needs the simulated robot (unidiff_sim) and is not measured here.
@@ -29,11 +25,10 @@ from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
-import trimesh
 
 from ..reasoning.frontend import grasp_exe
-from ..world.dataset import REPO, label_exe
 from ..world.generate import make_scene
+from .judge import judge_grasps
 
 SINGLE_ARM = ["bottle", "knife", "screwdriver", "pan", "mug", "pliers", "kettle"]
 METHODS = ["object", "filter", "part-guided"]
@@ -47,35 +42,6 @@ PAPER_CFR = {
     "Ours": {"bottle": 0.933, "knife": 0.967, "screwdriver": 1.000, "pan": 1.000, "mug": 0.800, "pliers": 0.800,
              "kettle": 0.800, "average": 0.900},
 }
-GRASP_CENTRE = np.asarray(json.loads((REPO / "models" / "baxter" / "gripper.json").read_text())["grasp_centre"])
-
-
-def judge(scene_dir: Path, result: dict, part_reach: float) -> dict:
-    """Part hit and collision-freeness of the result's first grasp against the scene's ground truth."""
-    gt = json.loads((scene_dir / "gt" / "gt.json").read_text())
-    target = next(o for o in gt["objects"] if o["role"] == "target")
-    if result["status"] != "ok" or not result["grasps"]:
-        return {"grasp": False, "part_hit": False, "collision_free": False}
-    T = np.asarray(result["grasps"][0]["T_base_grasp"], float)
-    mesh = trimesh.load(scene_dir / "gt" / target["mesh"], process=False)
-    face_part = np.load(scene_dir / "gt" / target["face_parts"])
-    pts, faces = trimesh.sample.sample_surface_even(mesh, 20000, seed=0)
-    centre = T[:3, :3] @ GRASP_CENTRE + T[:3, 3]
-    d = np.linalg.norm(pts - centre, axis=1)
-    nearest = int(d.argmin())
-    wanted = {target["part_names"].index(p) for p in gt["task_parts"]}
-    part_hit = bool(d[nearest] <= part_reach and int(face_part[faces[nearest]]) in wanted)
-    with tempfile.TemporaryDirectory() as tmp:
-        np.save(Path(tmp) / "g.npy", T[None].astype(np.float32))
-        subprocess.run([str(label_exe()), "--mesh", str(scene_dir / "gt" / target["mesh"]), "--parts",
-                        str(scene_dir / "gt" / target["face_parts"]), "--out", tmp, "--grasps-in",
-                        str(Path(tmp) / "g.npy")], check=True, capture_output=True, text=True)
-        cols = json.loads((Path(tmp) / "labels.json").read_text())["columns"]
-        lab = np.load(Path(tmp) / "labels.npy")[0]
-    return {"grasp": True, "part_hit": part_hit, "collision_free": bool(lab[cols.index("collision_free")] > 0.5),
-            "centre_to_surface": float(d[nearest])}
-
-
 def scene_for(category: str, trial: int, root: Path) -> Path:
     """The trial's scene (seed 5000 + trial), rendered once and reused."""
     scene_dir = root / f"{category}_{trial:03d}"
@@ -97,10 +63,16 @@ def run_trial(category: str, trial: int, methods: list[str], root: Path, extra: 
         if proc.returncode != 0:
             raise RuntimeError(f"unidiff_grasp failed on {scene_dir}: {proc.stderr.strip()}")
         result = json.loads(res_file.read_text())
-        cand = result["candidates"]
-        out[m] = {**judge(scene_dir, result, part_reach), "seconds": wall,
-                  "sample_efficiency": cand.get("on_part", 0) / max(1, cand.get("samples", 1))}
+        out[m] = {**judge_grasps(scene_dir, result, part_reach), "seconds": wall,
+                  "sample_efficiency": sample_efficiency(result["candidates"])}
     return out
+
+
+def sample_efficiency(candidates: dict) -> float:
+    """Share of all samples (both arms' for a dual task) whose centre lands on their target region."""
+    on = sum(v for k, v in candidates.items() if k.split(".")[-1] == "on_part")
+    n = sum(v for k, v in candidates.items() if k.split(".")[-1] == "samples")
+    return on / max(1, n)
 
 
 def summarise(trials: dict[str, list[dict]], methods: list[str]) -> dict:
@@ -125,18 +97,19 @@ def _stats(rs: list[dict]) -> dict:
             "median_s": float(np.median([r["seconds"] for r in rs]))}
 
 
-def print_table(table: dict, file=sys.stdout) -> None:
+def print_table(table: dict, file=sys.stdout, paper_cfr: dict = PAPER_CFR, paper_row: dict = PAPER_ROW,
+                footer: str | None = None) -> None:
     cats = [c for c in next(iter(table.values())) if c != "average"] + ["average"]
     print(f"{'method':<12} {'category':<12} {'trials':>6} {'grasp':>6} {'part hit':>8} {'CFR':>6} {'paper CFR':>10} "
           f"{'samples on Pt':>13} {'median s':>9}", file=file)
     for m, row in table.items():
         for c in cats:
             r = row[c]
-            paper = PAPER_CFR[PAPER_ROW[m]].get(c)
+            paper = paper_cfr[paper_row[m]].get(c)
             print(f"{m:<12} {c:<12} {r['trials']:>6} {r['grasp']:>6.2f} {r['part_hit']:>8.2f} {r['cfr']:>6.2f} "
                   f"{'' if paper is None else f'{paper:.3f}':>10} {r['sample_efficiency']:>13.2f} {r['median_s']:>9.2f}",
                   file=file)
-    print("paper: real Baxter, 30 trials per object, rows GSG (object) / TGrasp (filter) / Ours (part-guided); "
+    print(footer or "paper: real Baxter, 30 trials per object, rows GSG (object) / TGrasp (filter) / Ours (part-guided); "
           "part hit and CFR here are judged on the ground-truth meshes of procedural scenes", file=file)
 
 

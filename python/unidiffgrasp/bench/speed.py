@@ -7,6 +7,7 @@ binary reports in result.json, beside CGDF's sampler cost on the same kind
 of CPU (cgdf-facts.md).
 
     python -m unidiffgrasp.bench.speed [--task demo/mug/task.json] [--runs 10] [-- --diffusion.samples 64]
+    python -m unidiffgrasp.bench.speed --task demo/pot/task.json       # dual arm
 """
 
 from __future__ import annotations
@@ -54,16 +55,18 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     walls, stages, last = time_runs(args.task, args.runs, args.extra)
     cand = last.get("candidates", {})
+    dual = last.get("mode") == "dual"
+    samples = " + ".join(str(v) for k, v in cand.items() if k.split(".")[-1] == "samples")
     print(f"unidiff_grasp on {args.task} ({args.runs} runs, {os.cpu_count()} cores), flags: {' '.join(args.extra) or 'defaults'}")
-    print(f"  samples {cand.get('samples')}, status {last.get('status')}")
+    print(f"  {'dual-arm' if dual else 'single-arm'}, samples {samples}, status {last.get('status')}")
     print(f"  {'stage':<28} {'median ms':>10}")
     order = ["read_inputs", "grounding.index", "grounding.masks", "grounding.points", "grounding.filter",
-             "grounding.object_recovery", "plan.prepare_clouds", "plan.diffusion", "plan.scene_collider",
-             "plan.selection", "render", "total"]
+             "grounding.object_recovery", "grounding.regions", "plan.prepare_clouds", "plan.diffusion",
+             "plan.scene_collider", "plan.surface_normals", "plan.selection", "render", "total"]
     rank = {n: i for i, n in enumerate(order)}
     for name, v in sorted(stages.items(), key=lambda kv: rank.get(kv[0], len(order) - 1)):
         print(f"  {name:<28} {np.median(v):>10.1f}")
-    print(f"  {'process wall (load + plan)':<28} {1e3 * np.median(walls):>10.1f}   target <= 1500")
+    print(f"  {'process wall (load + plan)':<28} {1e3 * np.median(walls):>10.1f}   target <= {3000 if dual else 1500}")
     print("  CGDF part-guided sampler on this class of CPU: ~64 000 ms (480 evaluations of 100 grasps, cgdf-facts.md)")
     return 0
 

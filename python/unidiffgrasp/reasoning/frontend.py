@@ -307,8 +307,18 @@ def summary(res: TaskOutcome, result: dict[str, Any], result_path: Path, render:
     else:
         lines.append(f"status       {status}: {result.get('reason', '')}")
     cand = result.get("candidates") or {}
-    if cand:
-        lines.append("candidates   " + ", ".join(f"{k} {v}" for k, v in cand.items()))
+    # Dual-arm funnels ("left.samples", ...) get a line per arm.
+    groups: dict[str, list[str]] = {}
+    for k, v in cand.items():
+        arm, _, stage = k.rpartition(".")
+        groups.setdefault(arm, []).append(f"{stage} {v}")
+    for i, (arm, items) in enumerate(groups.items()):
+        label = "candidates" if i == 0 else ""
+        lines.append(f"{label:<12} " + (f"{arm}: " if arm else "") + ", ".join(items))
+    sel = result.get("selection") or {}
+    if "pair_distance_m" in sel:
+        lines.append(f"pair         {1e3 * sel['pair_distance_m']:.0f} mm apart, force-closure epsilon "
+                     f"{sel.get('pair_epsilon', float('nan')):.4f}")
     regions = (result.get("grounding") or {}).get("regions")
     if isinstance(regions, dict):
         lines.append("regions      " + ", ".join(f"{k} {v}" for k, v in regions.items()))

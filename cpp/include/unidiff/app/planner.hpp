@@ -55,8 +55,9 @@ class GraspPlanner {
                  std::uint64_t seed) const;
   GraspResult graspResult(const Candidate& c, const ArmSolution& sol, const Camera& camera,
                           const std::vector<Eigen::Vector3d>& object, int part) const;
-  /// Dual-arm tasks: part-guided diffusion on each region, then selectDualArm
-  /// (cfg.method is not consulted: the baselines are single-arm).
+  /// Dual-arm tasks: part-guided diffusion on each region (the grounded ones,
+  /// or for --method random-regions two random FPS+KNN regions of P), then
+  /// selectDualArm (the widest stable pair, or the baseline's lowest-energy one).
   void planDual(const GroundedScene& g, const Camera& camera, const PlannerConfig& cfg, std::uint64_t seed, Result& r,
                 StageTimer& timer, std::vector<SampledGrasp>* samples) const;
 

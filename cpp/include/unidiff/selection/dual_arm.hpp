@@ -30,6 +30,7 @@ struct DualArmConfig {
   int pair_candidates = 12;    ///< reachable grasps kept per arm for pairing
   int max_ik_candidates = 40;  ///< IK is tried on at most this many grasps per arm
   double normal_radius = 0.01; ///< m; neighbourhood of the surface normals of P
+  int baseline_region_points = 150;  ///< points per region of the random FPS+KNN baseline
   ForceClosureConfig force_closure;  ///< friction, cone edges and the epsilon threshold of the pair
   PadContactConfig contacts{0.003, 4, true};  ///< normals of the observed P are sign-ambiguous at silhouettes
 };
@@ -45,6 +46,7 @@ struct ArmFunnel {
 /// A grasp offered to the pair stage: its pose and its pads' contacts on the object.
 struct PairCandidate {
   Isometry3 T_base_grasp = Isometry3::Identity();
+  double energy = 0;              ///< E(H, 0, P)
   std::vector<Contact> contacts;  ///< both pads' patches (findPadContacts), base frame
 };
 
@@ -59,6 +61,13 @@ struct PairCounts {
   long visited = 0;               ///< visited in order of distance until one passed
   long collision_free = 0;        ///< of the visited, grippers apart
 };
+
+/// The paper's dual-arm baseline rule: the pair of lowest E_left + E_right
+/// whose open grippers are at least `clearance` m apart (no force-closure
+/// test, no spread); nullopt when every pair collides.
+std::optional<PairChoice> lowestEnergyPair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
+                                           const GripperCollisionModel& model, double clearance,
+                                           PairCounts* counts = nullptr);
 
 /// The widest pair (distance between the gripper centres) whose open
 /// grippers are at least `clearance` m apart and whose contacts are in force
@@ -84,9 +93,10 @@ struct DualArmSelection {
 /// `left`/`right`: base-frame candidates of each arm; `object`: P as a
 /// surface with normals; `characteristic_length`: m, the torque scale of the
 /// wrench hull (about the object's radius).
+/// `widest`: the paper's rule (widestStablePair); otherwise the baseline's (lowestEnergyPair).
 DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::vector<Candidate>& right,
                                const CloudCollider& scene, const SurfacePoints& object, double characteristic_length,
                                const RobotModel& robot, double pregrasp_distance, const SelectionConfig& selection,
-                               const DualArmConfig& cfg);
+                               const DualArmConfig& cfg, bool widest = true);
 
 }  // namespace unidiff
