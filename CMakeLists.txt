@@ -71,7 +71,7 @@ target_link_libraries(unidiff PUBLIC
 set_target_properties(unidiff PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- thin programs ----------------------------------------------------------
-foreach(app unidiff_grasp unidiff_bench unidiff_label)
+foreach(app unidiff_grasp unidiff_bench unidiff_label unidiff_sim)
   add_executable(${app} cpp/apps/${app}.cpp)
   target_link_libraries(${app} PRIVATE unidiff)
   target_compile_options(${app} PRIVATE ${UNIDIFF_WARNINGS})
@@ -87,6 +87,7 @@ target_link_libraries(unidiff_test_support PUBLIC unidiff GTest::gtest)
 target_compile_options(unidiff_test_support PRIVATE ${UNIDIFF_WARNINGS})
 target_compile_definitions(unidiff_test_support PUBLIC
   UNIDIFF_GRASP_EXE="$<TARGET_FILE:unidiff_grasp>"
+  UNIDIFF_SIM_EXE="$<TARGET_FILE:unidiff_sim>"
   UNIDIFF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
   UNIDIFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 

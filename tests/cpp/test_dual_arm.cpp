@@ -5,34 +5,14 @@
 
 #include <Eigen/Geometry>
 
+#include "support/box_surface.hpp"
 #include "unidiff/collision/gripper_collision_model.hpp"
 #include "unidiff/selection/dual_arm.hpp"
 
 using namespace unidiff;
+using unidiff::test::boxSurface;
 
 namespace {
-
-/// Points on an axis-aligned box, `step` apart, with normals outward (sign +1) or inward (-1).
-SurfacePoints boxSurface(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double step, double sign = 1.0) {
-  std::vector<Eigen::Vector3d> p, n;
-  for (int axis = 0; axis < 3; ++axis) {
-    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-    for (int side = 0; side < 2; ++side) {
-      for (double u = lo[a]; u <= hi[a] + 1e-9; u += step) {
-        for (double v = lo[b]; v <= hi[b] + 1e-9; v += step) {
-          Eigen::Vector3d q, nn = Eigen::Vector3d::Zero();
-          q[axis] = side ? hi[axis] : lo[axis];
-          q[a] = u;
-          q[b] = v;
-          nn[axis] = sign * (side ? 1.0 : -1.0);
-          p.push_back(q);
-          n.push_back(nn);
-        }
-      }
-    }
-  }
-  return SurfacePoints(p, n, std::vector<int>(p.size(), 0));
-}
 
 /// A gripper approaching straight down (-z of the base) with its grasp centre
 /// at `centre`, the pads closing along base x.
@@ -72,7 +52,7 @@ TEST(PadContacts, SignAmbiguousNormalsAreOrientedToThePads) {
   const GripperModel g = GripperModel::loadDefault();
   const Eigen::Vector3d c = g.graspCentre();
   // A 2 cm thick block between the pads whose normals all point inwards, as a PCA estimate may.
-  const SurfacePoints inward = boxSurface(c - Eigen::Vector3d(0.015, 0.01, 0.015), c + Eigen::Vector3d(0.015, 0.01, 0.015), 0.001, -1.0);
+  const SurfacePoints inward = boxSurface(c - Eigen::Vector3d(0.015, 0.01, 0.015), c + Eigen::Vector3d(0.015, 0.01, 0.015), 0.001, 0, -1.0);
   const PadContacts strict = findPadContacts(g, inward, Isometry3::Identity(), g.widthMax());
   EXPECT_TRUE(strict.plus.empty());  // no surface faces the +y pad
   PadContactConfig cfg;

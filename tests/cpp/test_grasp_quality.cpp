@@ -3,37 +3,15 @@
 
 #include <random>
 
+#include "support/box_surface.hpp"
 #include "unidiff/dataset/grasp_label.hpp"
 #include "unidiff/selection/force_closure.hpp"
 #include "unidiff/selection/pad_contacts.hpp"
 
 using namespace unidiff;
+using unidiff::test::boxSurface;
 
 namespace {
-
-/// Points with outward normals on the surface of an axis-aligned box, `step` apart.
-SurfacePoints boxSurface(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double step, int label = 0) {
-  std::vector<Eigen::Vector3d> p, n;
-  for (int axis = 0; axis < 3; ++axis) {
-    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-    for (int side = 0; side < 2; ++side) {
-      for (double u = lo[a]; u <= hi[a] + 1e-9; u += step) {
-        for (double v = lo[b]; v <= hi[b] + 1e-9; v += step) {
-          Eigen::Vector3d q;
-          q[axis] = side ? hi[axis] : lo[axis];
-          q[a] = u;
-          q[b] = v;
-          Eigen::Vector3d nn = Eigen::Vector3d::Zero();
-          nn[axis] = side ? 1.0 : -1.0;
-          p.push_back(q);
-          n.push_back(nn);
-        }
-      }
-    }
-  }
-  std::vector<int> labels(p.size(), label);
-  return SurfacePoints(p, n, labels);
-}
 
 Contact c(double x, double y, double z, double nx, double ny, double nz) {
   return {Eigen::Vector3d(x, y, z), Eigen::Vector3d(nx, ny, nz).normalized()};

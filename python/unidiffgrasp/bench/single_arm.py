@@ -7,8 +7,10 @@ per method on it, and judges the chosen grasp against the ground truth
 ``--part-reach``), CFR (the open gripper clear of the ground-truth mesh), and
 sample efficiency (the share of all samples whose centre lands on Pt).
 
-A trial without a grasp (status no_grasp) counts as a miss for both. GSR
-needs the simulated robot (unidiff_sim) and is not measured here.
+A trial without a grasp (status no_grasp) counts as a miss for all.
+Unless ``--no-sim``, every grasp is executed on the simulated Baxter
+(``unidiff_sim``: approach, close, lift 0.15 m, hold 2 s); GSR counts the
+trials whose object was lifted and held with the grasp on the target part.
 
     python -m unidiffgrasp.bench.single_arm [--categories mug,pan] [--trials 20] [--methods ...] [--json OUT]
 """
@@ -17,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -27,13 +30,22 @@ from pathlib import Path
 import numpy as np
 
 from ..reasoning.frontend import grasp_exe
+from ..world.dataset import REPO
 from ..world.generate import make_scene
 from .judge import judge_grasps
 
 SINGLE_ARM = ["bottle", "knife", "screwdriver", "pan", "mug", "pliers", "kettle"]
 METHODS = ["object", "filter", "part-guided"]
 PAPER_ROW = {"object": "GSG", "filter": "TGrasp", "part-guided": "Ours"}
-# The paper's Table 1 (real Baxter, 30 trials per object): CFR per category and method.
+# The paper's Table 1 (real Baxter, 30 trials per object): GSR and CFR per category and method.
+PAPER_GSR = {
+    "GSG": {"bottle": 0.767, "knife": 0.667, "screwdriver": 0.700, "pan": 0.367, "mug": 0.233, "pliers": 0.733,
+            "kettle": 0.300, "average": 0.538},
+    "TGrasp": {"bottle": 0.833, "knife": 0.800, "screwdriver": 0.833, "pan": 0.600, "mug": 0.600, "pliers": 0.533,
+               "kettle": 0.733, "average": 0.705},
+    "Ours": {"bottle": 0.900, "knife": 0.900, "screwdriver": 0.867, "pan": 0.900, "mug": 0.833, "pliers": 0.900,
+             "kettle": 0.833, "average": 0.876},
+}
 PAPER_CFR = {
     "GSG": {"bottle": 0.700, "knife": 0.533, "screwdriver": 0.800, "pan": 0.267, "mug": 0.200, "pliers": 0.467,
             "kettle": 0.133, "average": 0.443},
@@ -50,8 +62,22 @@ def scene_for(category: str, trial: int, root: Path) -> Path:
     return scene_dir
 
 
+def sim_exe() -> Path:
+    return Path(os.environ.get("UNIDIFF_SIM_EXE", REPO / "build" / "unidiff_sim"))
+
+
+def simulate(scene_dir: Path, res_file: Path) -> dict:
+    """Executes the result on the simulated Baxter (unidiff_sim); its outcome."""
+    out = res_file.with_name(res_file.stem + "_sim.json")
+    proc = subprocess.run([str(sim_exe()), "--scene", str(scene_dir), "--result", str(res_file), "--out", str(out),
+                           "--quiet"], capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise RuntimeError(f"unidiff_sim failed on {res_file}: {proc.stderr.strip()}")
+    return json.loads(out.read_text())
+
+
 def run_trial(category: str, trial: int, methods: list[str], root: Path, extra: list[str], part_reach: float,
-              tag: str = "") -> dict:
+              tag: str = "", sim: bool = False) -> dict:
     scene_dir = scene_for(category, trial, root)
     out = {}
     for m in methods:
@@ -64,7 +90,12 @@ def run_trial(category: str, trial: int, methods: list[str], root: Path, extra: 
             raise RuntimeError(f"unidiff_grasp failed on {scene_dir}: {proc.stderr.strip()}")
         result = json.loads(res_file.read_text())
         out[m] = {**judge_grasps(scene_dir, result, part_reach), "seconds": wall,
-                  "sample_efficiency": sample_efficiency(result["candidates"])}
+                  "sample_efficiency": sample_efficiency(result["candidates"]),
+                  "selection": result.get("selection", {})}
+        if sim:
+            # GSR: lifted and held by the simulated robot, and on the target part.
+            lifted = result["status"] == "ok" and bool(simulate(scene_dir, res_file)["success"])
+            out[m].update(lifted=lifted, gsr=lifted and out[m]["part_hit"])
     return out
 
 
@@ -90,39 +121,51 @@ def summarise(trials: dict[str, list[dict]], methods: list[str]) -> dict:
 
 
 def _stats(rs: list[dict]) -> dict:
+    gsr = [r["gsr"] for r in rs if "gsr" in r]
     return {"trials": len(rs), "grasp": float(np.mean([r["grasp"] for r in rs])),
+            "gsr": float(np.mean(gsr)) if len(gsr) == len(rs) else float("nan"),
             "part_hit": float(np.mean([r["part_hit"] for r in rs])),
             "cfr": float(np.mean([r["collision_free"] for r in rs])),
             "sample_efficiency": float(np.mean([r["sample_efficiency"] for r in rs])),
             "median_s": float(np.median([r["seconds"] for r in rs]))}
 
 
-def print_table(table: dict, file=sys.stdout, paper_cfr: dict = PAPER_CFR, paper_row: dict = PAPER_ROW,
-                footer: str | None = None) -> None:
+def print_table(table: dict, file=sys.stdout, paper_cfr: dict = PAPER_CFR, paper_gsr: dict = PAPER_GSR,
+                paper_row: dict = PAPER_ROW, footer: str | None = None) -> None:
     cats = [c for c in next(iter(table.values())) if c != "average"] + ["average"]
-    print(f"{'method':<12} {'category':<12} {'trials':>6} {'grasp':>6} {'part hit':>8} {'CFR':>6} {'paper CFR':>10} "
-          f"{'samples on Pt':>13} {'median s':>9}", file=file)
+    print(f"{'method':<14} {'category':<12} {'trials':>6} {'grasp':>6} {'part hit':>8} {'GSR':>6} {'paper GSR':>10} "
+          f"{'CFR':>6} {'paper CFR':>10} {'samples on Pt':>13} {'median s':>9}", file=file)
+
+    def fmt(v: float | None) -> str:
+        return "" if v is None else f"{v:.3f}"
+
     for m, row in table.items():
         for c in cats:
             r = row[c]
-            paper = paper_cfr[paper_row[m]].get(c)
-            print(f"{m:<12} {c:<12} {r['trials']:>6} {r['grasp']:>6.2f} {r['part_hit']:>8.2f} {r['cfr']:>6.2f} "
-                  f"{'' if paper is None else f'{paper:.3f}':>10} {r['sample_efficiency']:>13.2f} {r['median_s']:>9.2f}",
-                  file=file)
+            gsr = "-" if np.isnan(r["gsr"]) else f"{r['gsr']:.2f}"
+            print(f"{m:<14} {c:<12} {r['trials']:>6} {r['grasp']:>6.2f} {r['part_hit']:>8.2f} {gsr:>6} "
+                  f"{fmt(paper_gsr[paper_row[m]].get(c)):>10} {r['cfr']:>6.2f} {fmt(paper_cfr[paper_row[m]].get(c)):>10} "
+                  f"{r['sample_efficiency']:>13.2f} {r['median_s']:>9.2f}", file=file)
     print(footer or "paper: real Baxter, 30 trials per object, rows GSG (object) / TGrasp (filter) / Ours (part-guided); "
           "part hit and CFR here are judged on the ground-truth meshes of procedural scenes", file=file)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--categories", default=",".join(SINGLE_ARM))
-    ap.add_argument("--trials", type=int, default=20)
-    ap.add_argument("--methods", default=",".join(METHODS))
+def benchmark_parser(doc: str, categories: list[str], trials: int, methods: list[str]) -> argparse.ArgumentParser:
+    """The flags every procedural-scene benchmark takes."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
+    ap.add_argument("--categories", default=",".join(categories))
+    ap.add_argument("--trials", type=int, default=trials)
+    ap.add_argument("--methods", default=",".join(methods))
     ap.add_argument("--part-reach", type=float, default=0.02, help="m (default: %(default)s)")
     ap.add_argument("--keep", type=Path, default=None, help="keep the scenes and results in this folder")
     ap.add_argument("--json", type=Path, default=None, help="also write the table here")
+    ap.add_argument("--no-sim", action="store_true", help="skip the simulated execution (no GSR)")
     ap.add_argument("extra", nargs="*", help="further unidiff_grasp flags (after --)")
-    args = ap.parse_args(argv)
+    return ap
+
+
+def run_benchmark(args: argparse.Namespace) -> dict[str, list[dict]]:
+    """Every trial of every category and method, with a progress line per category on stderr."""
     cats, methods = args.categories.split(","), args.methods.split(",")
     trials: dict[str, list[dict]] = defaultdict(list)
     with tempfile.TemporaryDirectory() as tmp:
@@ -131,12 +174,18 @@ def main(argv: list[str] | None = None) -> int:
         t0 = time.monotonic()
         for cat in cats:
             for k in range(args.trials):
-                trials[cat].append(run_trial(cat, k, methods, root, args.extra, args.part_reach))
+                trials[cat].append(run_trial(cat, k, methods, root, args.extra, args.part_reach, sim=not args.no_sim))
             el = time.monotonic() - t0
             hits = {m: np.mean([t[m]["part_hit"] for t in trials[cat]]) for m in methods}
             print(f"{cat}: part hit " + ", ".join(f"{m} {v:.2f}" for m, v in hits.items()) + f" ({el:.0f} s)",
                   file=sys.stderr, flush=True)
-    table = summarise(trials, methods)
+    return trials
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = benchmark_parser(__doc__, SINGLE_ARM, 20, METHODS).parse_args(argv)
+    trials = run_benchmark(args)
+    table = summarise(trials, args.methods.split(","))
     print_table(table)
     if args.json:
         args.json.write_text(json.dumps({"table": table, "trials": trials}, indent=1))

@@ -283,6 +283,10 @@ def _fmt_ms(ms: float) -> str:
     return f"{ms / 1000:.2f} s" if ms >= 1000 else f"{ms:.0f} ms"
 
 
+FUNNEL_ORDER = ["object_points", "part_points", "samples", "on_part", "kept_on_part", "energy_ok", "collision_free",
+                "ik_tried", "reachable", "pairs", "pairs_visited", "pairs_collision_free", "chosen"]
+
+
 def summary(res: TaskOutcome, result: dict[str, Any], result_path: Path, render: Path, binary_ms: float) -> str:
     d = res.decision
     lines = [
@@ -307,9 +311,10 @@ def summary(res: TaskOutcome, result: dict[str, Any], result_path: Path, render:
     else:
         lines.append(f"status       {status}: {result.get('reason', '')}")
     cand = result.get("candidates") or {}
-    # Dual-arm funnels ("left.samples", ...) get a line per arm.
+    # In pipeline order (result.json's keys come sorted); dual-arm funnels ("left.samples", ...) get a line per arm.
+    rank = {s: i for i, s in enumerate(FUNNEL_ORDER)}
     groups: dict[str, list[str]] = {}
-    for k, v in cand.items():
+    for k, v in sorted(cand.items(), key=lambda kv: rank.get(kv[0].rpartition(".")[2], len(rank))):
         arm, _, stage = k.rpartition(".")
         groups.setdefault(arm, []).append(f"{stage} {v}")
     for i, (arm, items) in enumerate(groups.items()):

@@ -1,0 +1,45 @@
+#pragma once
+// A scene's ground truth as the simulation needs it: DIR/gt/gt.json
+// (unidiffgrasp.scene_gt v1) with the table, the camera and every object's
+// triangle mesh, already in the base frame.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "unidiff/dataset/labelled_mesh.hpp"
+#include "unidiff/io/camera.hpp"
+
+namespace unidiff {
+
+struct TableTruth {
+  double top_z = 0;                                   ///< height of the top face (m, base frame)
+  Eigen::Vector2d centre_xy = Eigen::Vector2d::Zero();  ///< (m)
+  Eigen::Vector2d size_xy = Eigen::Vector2d::Zero();    ///< full edge lengths (m)
+  double thickness = 0;                               ///< (m)
+};
+
+struct ObjectTruth {
+  std::string role;         ///< "target" | "distractor"
+  std::string category;     ///< e.g. "mug" (may be empty)
+  std::filesystem::path mesh_file;
+  LabelledMesh mesh;        ///< vertices in the base frame (m)
+  Eigen::Vector3d colour = Eigen::Vector3d(160, 160, 160);  ///< RGB 0..255, for drawing
+};
+
+struct SceneTruth {
+  std::filesystem::path dir;  ///< the scene folder
+  TableTruth table;
+  Camera camera;
+  std::vector<ObjectTruth> objects;
+  std::size_t target = 0;     ///< index of the (first) object with role "target"
+};
+
+/// Reads `dir`/gt/gt.json and the meshes it names. Throws InputError naming
+/// the folder, gt.json or the mesh for a missing folder or file, a wrong
+/// type/version, a missing field, no target object, a mesh frame other than
+/// "base" or a mesh that does not load.
+SceneTruth loadSceneTruth(const std::filesystem::path& dir);
+
+}  // namespace unidiff

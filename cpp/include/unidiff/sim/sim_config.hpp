@@ -1,0 +1,114 @@
+#pragma once
+// Every number of the Bullet simulation in one typed config: the world, the
+// robot's servos, the scene's materials, the phases of a grasp execution and
+// what counts as success. Defaults are the values the project is judged with.
+#include <cstddef>
+
+namespace unidiff {
+
+/// HACD (hierarchical approximate convex decomposition) of an object mesh into
+/// the convex hulls Bullet collides with.
+struct ConvexDecompositionConfig {
+  /// Fewest hulls HACD stops merging at (per connected shell); the
+  /// concavity bound, not this, decides the count.
+  std::size_t min_clusters = 1;
+  /// Largest concavity a merged hull may have, in HACD's normalised units
+  /// (HACD scales the mesh so that its bounding box is about `scale` across).
+  /// Small enough that a handle's hole (a few cm on a 10 cm mug) stays open:
+  /// one hull over the handle would fill the hole. Larger values merge more
+  /// and take longer (demo mug, 12k triangles: 0.05 -> 262 hulls in 3.6 s,
+  /// 0.1 -> 73 in 9 s on one core).
+  double concavity = 0.05;
+  /// Size HACD normalises the mesh to before measuring concavity.
+  double scale = 1.0;
+  /// HACD's compacity weight (alpha): prefers compact clusters.
+  double compacity_weight = 0.1;
+  /// HACD's volume weight (beta).
+  double volume_weight = 0.0;
+  /// Vertices per hull at most (Bullet's convex-convex cost grows with them).
+  std::size_t max_vertices_per_hull = 64;
+  /// Collision margin of each hull (m). Bullet rounds hulls outwards by it;
+  /// its default 0.04 m would swell a mug handle by 4 cm.
+  double hull_margin = 0.001;
+};
+
+struct SimConfig {
+  // ---- world -----------------------------------------------------------------
+  /// Fixed physics step (s); one solver pass per step, no sub-stepping.
+  double time_step = 1.0 / 240.0;
+  /// Gravity (m/s^2) along -z of the base frame (the world frame).
+  double gravity = 9.81;
+  /// Constraint solver iterations per step. Grasp contacts under a 20 N
+  /// squeeze need more than Bullet's default 10: with 10 the test's box mug
+  /// slips out of the pads on the lift, with 50 it is held.
+  int solver_iterations = 50;
+
+  // ---- robot servos ------------------------------------------------------------
+  /// Each joint is a Bullet velocity motor that asks for
+  /// v = v_ref + position_gain (q_ref - q) / time_step, its impulse limited
+  /// to the joint's effort (URDF: 50 N m shoulder/elbow, 15 N m wrist), on top
+  /// of feed-forward gravity compensation as Baxter's own controller does.
+  /// position_gain is the share of the position error removed per step.
+  double arm_position_gain = 0.05;
+  /// Weight of the velocity error term (1 = track v_ref exactly).
+  double arm_velocity_gain = 1.0;
+  /// Add the joint torques that cancel the robot's own weight (computed each
+  /// step from the links' masses and poses), as Baxter's controller does, so
+  /// that the servos' effort goes to tracking and the payload. The servos
+  /// alone do hold the neutral pose (to 1e-5 rad; 1e-8 with it).
+  bool gravity_compensation = true;
+  /// Finger motors: the same velocity motor, force-limited to
+  /// gripper.json's finger_effort (20 N) so that a closed grasp squeezes with
+  /// that force rather than an unbounded one.
+  double finger_position_gain = 0.05;
+
+  // ---- materials -----------------------------------------------------------------
+  /// Density of the objects (kg/m^3) times the volume their closed mesh
+  /// encloses. The procedural meshes model walls (a mug's volume is its
+  /// ceramic), so 400 gives light household objects (a 10 cm mug: about 50 g
+  /// of wall; a solid 8x8x10 cm box: 256 g).
+  double object_density = 400.0;
+  /// Coulomb friction between an object and the table. Object-finger friction
+  /// is gripper.json's `friction` (0.8). Bullet multiplies the two bodies'
+  /// coefficients, so the bodies get finger 1, object = gripper friction,
+  /// table = this / object's, and each pair ends up with the stated value.
+  double table_object_friction = 0.5;
+  /// Spinning friction of objects (m: torque limit per unit normal force).
+  /// The pads are 4.2 x 3.7 cm patches that resist an object's spin about
+  /// the pad normal (a mug held by its handle hangs on that torque), which
+  /// Bullet's few contact points do not. Calibrated on the test's box mug
+  /// (0.27 kg, centre of mass 7 cm from the handle): 0.01 lets it swing out
+  /// of the pads during the lift, 0.02 holds it (0.14 m of 0.15 m lift).
+  double object_spinning_friction = 0.02;
+
+  // ---- execution phases (s of simulated time) ------------------------------------------
+  /// Robot at neutral, objects settling on the table.
+  double settle_duration = 0.3;
+  /// Neutral -> pre-grasp joints (minimum-jerk in joint space).
+  double pregrasp_duration = 2.0;
+  /// Pre-grasp -> grasp joints (the approach along the grasp frame's +z).
+  double approach_duration = 1.0;
+  /// Fingers from open_width to closed; the motors then keep squeezing.
+  double close_duration = 0.8;
+  /// Grasp -> lifted joints.
+  double lift_duration = 1.5;
+  /// Held still in the air.
+  double hold_duration = 2.0;
+  /// How far the grasp frame is raised along base +z (m).
+  double lift_height = 0.15;
+
+  // ---- success ---------------------------------------------------------------------
+  /// The target's centre of mass must end at least this far (m) above where
+  /// it started ...
+  double success_lift = 0.10;
+  /// ... and touch both fingers of every gripper used. A contact point counts
+  /// when its separation is at most this (m): Bullet keeps manifold points
+  /// up to a few cm apart, and resting contacts sit within the collision
+  /// margins (about 1 mm) of each other.
+  double contact_distance = 0.001;
+
+  // ---- object shapes ----------------------------------------------------------------
+  ConvexDecompositionConfig decomposition;
+};
+
+}  // namespace unidiff

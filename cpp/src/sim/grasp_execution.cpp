@@ -1,0 +1,162 @@
+#include "unidiff/sim/grasp_execution.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+
+#include "unidiff/robot/inverse_kinematics.hpp"
+#include "unidiff/robot/kinematics.hpp"
+
+namespace unidiff {
+
+namespace {
+
+/// Minimum-jerk profile: position s and rate ds/dt at time t of a move lasting T.
+std::pair<double, double> minimumJerk(double t, double T) {
+  const double u = std::clamp(t / T, 0.0, 1.0);
+  const double s = u * u * u * (10 - 15 * u + 6 * u * u);
+  const double ds = 30 * u * u * (1 - u) * (1 - u) / T;
+  return {s, ds};
+}
+
+struct ArmMove {
+  ArmJoints from, to;
+};
+
+}  // namespace
+
+Json toJson(const SimOutcome& o) {
+  Json contacts = Json::array();
+  for (const FingerContacts& c : o.contacts) contacts.push_back({{"arm", armName(c.arm)}, {"finger_pos_y", c.pos_y}, {"finger_neg_y", c.neg_y}, {"width", c.width}});
+  return {{"type", SimOutcome::kType},
+          {"version", SimOutcome::kVersion},
+          {"success", o.success},
+          {"lift_height", o.lift_height},
+          {"finger_contacts", contacts},
+          {"lost_in", o.lost_in.empty() ? Json(nullptr) : Json(o.lost_in)},
+          {"lift_ik_solved", o.lift_ik_solved},
+          {"target_mass", o.target_mass},
+          {"target_hulls", o.target_hulls},
+          {"sim_seconds", o.sim_seconds},
+          {"steps", o.steps},
+          {"wall_seconds", o.wall_seconds}};
+}
+
+GraspSimulation::GraspSimulation(const SceneTruth& scene, const RobotModel& robot, const GripperModel& gripper,
+                                 double finger_effort, const SimConfig& cfg)
+    : scene_(scene),
+      robot_(robot),
+      gripper_(gripper),
+      world_(std::make_unique<SimWorld>(cfg)),
+      baxter_(std::make_unique<BaxterMultiBody>(*world_, robot, gripper, finger_effort)),
+      bodies_(std::make_unique<SceneBodies>(*world_, scene, gripper.friction())) {}
+
+void GraspSimulation::step() {
+  baxter_->applyGravityCompensation();
+  world_->step();
+}
+
+SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<void(const GraspSimulation&)>& on_frame,
+                                    double frame_interval) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const SimConfig& cfg = world_->config();
+  const btRigidBody* target = bodies_->objects()[scene_.target].body;
+  SimOutcome out;
+  out.target_mass = bodies_->objects()[scene_.target].mass;
+  out.target_hulls = bodies_->objects()[scene_.target].pieces;
+
+  const long frame_every = std::max(1L, std::lround(frame_interval / cfg.time_step));
+  auto advance = [&] {
+    step();
+    if (on_frame && world_->steps() % frame_every == 0) on_frame(*this);
+  };
+  auto holding = [&] {
+    for (const ArmGrasp& g : plan.grasps) {
+      for (const int side : {1, -1}) {
+        if (world_->contactPoints(baxter_->finger(g.arm, side), target, cfg.contact_distance) == 0) return false;
+      }
+    }
+    return true;
+  };
+  // Moves every used arm from `from` to `to` and the fingers along `width(t)`
+  // over `duration`; from `check` on, notes the phase in which the grasp is lost.
+  auto phase = [&](const char* name, double duration, const std::vector<ArmMove>& moves,
+                   const std::function<std::pair<double, double>(std::size_t, double)>& width, bool check) {
+    const long steps = std::lround(duration / cfg.time_step);
+    for (long i = 1; i <= steps; ++i) {
+      const double t = static_cast<double>(i) * cfg.time_step;
+      const auto [s, ds] = minimumJerk(t, duration);
+      for (std::size_t k = 0; k < plan.grasps.size(); ++k) {
+        const Arm arm = plan.grasps[k].arm;
+        const ArmJoints delta = moves[k].to - moves[k].from;
+        baxter_->setArmTarget(arm, moves[k].from + s * delta, ds * delta);
+        const auto [w, w_rate] = width(k, t);
+        baxter_->setGripperTarget(arm, w, w_rate);
+      }
+      advance();
+      if (check && out.lost_in.empty() && !holding()) out.lost_in = name;
+    }
+  };
+  auto openAt = [&](std::size_t k, double) { return std::pair<double, double>(plan.grasps[k].open_width, 0.0); };
+  auto closed = [&](std::size_t, double) { return std::pair<double, double>(gripper_.widthMin(), 0.0); };
+
+  // ---- settle at neutral with the grippers at their approach opening
+  for (const ArmGrasp& g : plan.grasps) baxter_->resetGripper(g.arm, g.open_width);
+  for (long i = std::lround(cfg.settle_duration / cfg.time_step); i > 0; --i) advance();
+  const double start_z = target->getCenterOfMassPosition().z();
+
+  std::vector<ArmMove> to_pregrasp, approach, hold_still;
+  for (const ArmGrasp& g : plan.grasps) {
+    to_pregrasp.push_back({robot_.neutral(g.arm), g.pregrasp});
+    approach.push_back({g.pregrasp, g.grasp});
+    hold_still.push_back({g.grasp, g.grasp});
+  }
+  phase("pregrasp", cfg.pregrasp_duration, to_pregrasp, openAt, false);
+  phase("approach", cfg.approach_duration, approach, openAt, false);
+  // Close along a minimum-jerk ramp to fully closed: the object, not the
+  // target, stops the fingers, which then squeeze with their force limit.
+  phase("close", cfg.close_duration, hold_still,
+        [&](std::size_t k, double t) {
+          const auto [s, ds] = minimumJerk(t, cfg.close_duration);
+          const double span = gripper_.widthMin() - plan.grasps[k].open_width;
+          return std::pair<double, double>(plan.grasps[k].open_width + s * span, ds * span);
+        },
+        false);
+  if (!holding()) out.lost_in = "close";
+
+  // ---- lift: IK for the grasp frame raised along base z, seeded with the grasp joints
+  KinematicsWorkspace ws(robot_);
+  IkConfig ik;
+  ik.time_budget_ms = 1e4;  // restarts, not time, bound the solve: the outcome must reproduce
+  std::vector<ArmMove> lift, held;
+  out.lift_ik_solved = true;
+  for (const ArmGrasp& g : plan.grasps) {
+    Isometry3 T_lifted = g.T_base_grasp;
+    T_lifted.translation().z() += cfg.lift_height;
+    const IkResult r = solveIk(robot_, ws, g.arm, T_lifted, ik, &g.grasp);
+    out.lift_ik_solved = out.lift_ik_solved && r.solved();
+    lift.push_back({g.grasp, r.q});
+    held.push_back({r.q, r.q});
+  }
+  phase("lift", cfg.lift_duration, lift, closed, true);
+  phase("hold", cfg.hold_duration, held, closed, true);
+
+  out.lift_height = target->getCenterOfMassPosition().z() - start_z;
+  for (const ArmGrasp& g : plan.grasps) {
+    out.contacts.push_back({g.arm, world_->contactPoints(baxter_->finger(g.arm, 1), target, cfg.contact_distance),
+                            world_->contactPoints(baxter_->finger(g.arm, -1), target, cfg.contact_distance),
+                            baxter_->gripperWidth(g.arm)});
+  }
+  bool touching = true;
+  for (const FingerContacts& c : out.contacts) touching = touching && c.pos_y > 0 && c.neg_y > 0;
+  out.success = out.lift_height >= cfg.success_lift && touching;
+  out.sim_seconds = world_->time();
+  out.steps = world_->steps();
+  if (on_frame) on_frame(*this);
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return out;
+}
+
+}  // namespace unidiff

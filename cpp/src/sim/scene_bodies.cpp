@@ -1,0 +1,101 @@
+#include "unidiff/sim/scene_bodies.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+
+#include "unidiff/common/error.hpp"
+#include "unidiff/sim/bullet_conversions.hpp"
+#include "unidiff/sim/convex_decomposition.hpp"
+
+namespace unidiff {
+
+MeshMassProperties meshMassProperties(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+                                      const std::string& input) {
+  // Each face and the origin span a signed tetrahedron; for one with vertices
+  // 0, a, b, c and volume v: integral of x x^T = v/20 (aa' + bb' + cc' + s s'), s = a + b + c.
+  double volume = 0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (Eigen::Index f = 0; f < triangles.rows(); ++f) {
+    const Eigen::Vector3d a = vertices.row(triangles(f, 0)).transpose();
+    const Eigen::Vector3d b = vertices.row(triangles(f, 1)).transpose();
+    const Eigen::Vector3d c = vertices.row(triangles(f, 2)).transpose();
+    const double v = a.dot(b.cross(c)) / 6;
+    const Eigen::Vector3d s = a + b + c;
+    volume += v;
+    first += v * s / 4;
+    second += v / 20 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+  }
+  if (!(volume > 0)) throw InputError(input, "mesh encloses no volume (open or inside-out)");
+  MeshMassProperties m;
+  m.volume = volume;
+  m.centroid = first / volume;
+  const Eigen::Matrix3d central = second - volume * m.centroid * m.centroid.transpose();
+  m.inertia = central.trace() * Eigen::Matrix3d::Identity() - central;
+  return m;
+}
+
+SceneBodies::SceneBodies(SimWorld& world, const SceneTruth& scene, double object_friction) : world_(world) {
+  const SimConfig& cfg = world.config();
+  const TableTruth& t = scene.table;
+  auto table_shape = std::make_unique<btBoxShape>(toBt(Eigen::Vector3d(t.size_xy.x() / 2, t.size_xy.y() / 2, t.thickness / 2)));
+  btRigidBody::btRigidBodyConstructionInfo table_info(0, nullptr, table_shape.get());
+  table_info.m_startWorldTransform.setOrigin(toBt(Eigen::Vector3d(t.centre_xy.x(), t.centre_xy.y(), t.top_z - t.thickness / 2)));
+  // Bullet multiplies coefficients: this gives the stated table-object friction.
+  table_info.m_friction = toBt(cfg.table_object_friction / object_friction);
+  bodies_.push_back(std::make_unique<btRigidBody>(table_info));
+  shapes_.push_back(std::move(table_shape));
+
+  for (const ObjectTruth& o : scene.objects) {
+    const std::string input = o.mesh_file.string();
+    const MeshMassProperties mp = meshMassProperties(o.mesh.vertices, o.mesh.triangles, input);
+    // The body frame: centroid and principal axes (Bullet wants a diagonal inertia).
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mp.inertia);
+    Eigen::Matrix3d axes = eig.eigenvectors();
+    if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+    Isometry3 T_world_com = Isometry3::Identity();
+    T_world_com.linear() = axes;
+    T_world_com.translation() = mp.centroid;
+    const Isometry3 T_com_mesh = T_world_com.inverse();  // the mesh is given in the world (base) frame
+
+    auto compound = std::make_unique<btCompoundShape>();
+    const std::vector<ConvexPiece> pieces = decomposeConvex(o.mesh.vertices, o.mesh.triangles, cfg.decomposition, input);
+    for (const ConvexPiece& piece : pieces) {
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const Eigen::Vector3d& p : piece) hull->addPoint(toBt(Eigen::Vector3d(T_com_mesh * p)), false);
+      hull->recalcLocalAabb();
+      hull->setMargin(toBt(cfg.decomposition.hull_margin));
+      compound->addChildShape(btTransform::getIdentity(), hull.get());
+      shapes_.push_back(std::move(hull));
+    }
+    const double mass = cfg.object_density * mp.volume;
+    const Eigen::Vector3d inertia = (cfg.object_density * eig.eigenvalues()).cwiseMax(1e-12);
+    btRigidBody::btRigidBodyConstructionInfo info(toBt(mass), nullptr, compound.get(), toBt(inertia));
+    info.m_startWorldTransform = toBt(T_world_com);
+    info.m_friction = toBt(object_friction);
+    info.m_spinningFriction = toBt(cfg.object_spinning_friction);
+    auto body = std::make_unique<btRigidBody>(info);
+    // Sleeping would freeze a resting object at the start of a grasp.
+    body->setActivationState(DISABLE_DEACTIVATION);
+    objects_.push_back(Object{body.get(), T_com_mesh, mass, pieces.size()});
+    bodies_.push_back(std::move(body));
+    shapes_.push_back(std::move(compound));
+  }
+  for (const auto& b : bodies_) world.dynamics().addRigidBody(b.get());
+}
+
+SceneBodies::~SceneBodies() {
+  for (const auto& b : bodies_) world_.dynamics().removeRigidBody(b.get());
+}
+
+const btCollisionObject* SceneBodies::table() const { return bodies_.front().get(); }
+
+Isometry3 SceneBodies::T_world_mesh(std::size_t i) const {
+  return toEigen(objects_[i].body->getWorldTransform()) * objects_[i].T_com_mesh;
+}
+
+}  // namespace unidiff

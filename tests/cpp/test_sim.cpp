@@ -1,0 +1,298 @@
+// The Bullet simulation: the Baxter multibody against KDL, its servos, and
+// grasp executions on hand-made scenes and through unidiff_sim.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <cstdint>
+#include <fstream>
+
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+
+#include "support/support.hpp"
+#include "unidiff/io/json_file.hpp"
+#include "unidiff/sim/scene_bodies.hpp"
+
+#include "unidiff/common/paths.hpp"
+#include "unidiff/robot/inverse_kinematics.hpp"
+#include "unidiff/robot/kinematics.hpp"
+#include "unidiff/sim/baxter_multibody.hpp"
+#include "unidiff/sim/grasp_execution.hpp"
+#include "unidiff/sim/sim_world.hpp"
+
+using namespace unidiff;
+
+namespace {
+
+struct Robot {
+  RobotModel model = RobotModel::loadDefault();
+  GripperModel gripper = GripperModel::loadDefault();
+  double finger_effort = readFingerEffort(modelsDir() / "baxter" / "gripper.json");
+};
+
+// ---- a hand-made scene: a closed box "mug body" 8 x 8 x 10 cm with a bar
+// handle on its +y side (two standoffs and a vertical bar around a
+// 2.5 x 3 cm hole), on a table in reach of the left arm.
+constexpr double kTableZ = -0.15;
+const Eigen::Vector3d kMugAt(0.65, 0.2, kTableZ);  // centre of the body's bottom face
+
+struct Box {
+  Eigen::Vector3d lo, hi;  // relative to kMugAt
+};
+const std::vector<Box> kMugBoxes = {
+    {{-0.04, -0.04, 0.0}, {0.04, 0.04, 0.10}},       // body
+    {{-0.0075, 0.04, 0.02}, {0.0075, 0.065, 0.035}},  // lower standoff
+    {{-0.0075, 0.04, 0.065}, {0.0075, 0.065, 0.08}},  // upper standoff
+    {{-0.0075, 0.065, 0.02}, {0.0075, 0.08, 0.08}},   // bar
+};
+/// A point in the middle of the handle's hole, and one inside the bar.
+const Eigen::Vector3d kHoleCentre = kMugAt + Eigen::Vector3d(0, 0.0525, 0.05);
+const Eigen::Vector3d kBarCentre = kMugAt + Eigen::Vector3d(0, 0.0725, 0.05);
+
+/// The boxes as one triangle mesh (outward faces; the boxes touch, so the
+/// enclosed volume is the sum of theirs), written as an ASCII PLY.
+void writeBoxesPly(const std::filesystem::path& file, const std::vector<Box>& boxes, const Eigen::Vector3d& at) {
+  std::ofstream out(file);
+  out << "ply\nformat ascii 1.0\nelement vertex " << 8 * boxes.size()
+      << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << 12 * boxes.size()
+      << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const Box& b : boxes) {
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d p(k & 1 ? b.hi.x() : b.lo.x(), k & 2 ? b.hi.y() : b.lo.y(), k & 4 ? b.hi.z() : b.lo.z());
+      out << (at + p).x() << " " << (at + p).y() << " " << (at + p).z() << "\n";
+    }
+  }
+  // Corner k has +x for bit 0, +y for bit 1, +z for bit 2; faces counter-clockwise seen from outside.
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (std::size_t b = 0; b < boxes.size(); ++b) {
+    const int o = static_cast<int>(8 * b);
+    for (const auto& q : quads) {
+      out << "3 " << o + q[0] << " " << o + q[1] << " " << o + q[2] << "\n";
+      out << "3 " << o + q[0] << " " << o + q[2] << " " << o + q[3] << "\n";
+    }
+  }
+}
+
+void writeZeroLabels(const std::filesystem::path& file, std::size_t n) {
+  std::string header = "{'descr': '<i4', 'fortran_order': False, 'shape': (" + std::to_string(n) + ",), }";
+  header.append(63 - (10 + header.size()) % 64, ' ');
+  header += '\n';
+  std::ofstream out(file, std::ios::binary);
+  out << "\x93NUMPY" << '\x01' << '\x00';
+  const auto len = static_cast<std::uint16_t>(header.size());
+  out.put(static_cast<char>(len & 0xff)).put(static_cast<char>(len >> 8)) << header;
+  const std::vector<std::int32_t> zeros(n, 0);
+  out.write(reinterpret_cast<const char*>(zeros.data()), static_cast<std::streamsize>(n * sizeof(std::int32_t)));
+}
+
+/// DIR/gt/gt.json with the table and the box mug as the target.
+void writeMugScene(const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir / "gt");
+  writeBoxesPly(dir / "gt" / "object_00.ply", kMugBoxes, kMugAt);
+  writeZeroLabels(dir / "gt" / "object_00_parts.npy", 12 * kMugBoxes.size());
+  const Camera cam = loadRigCamera();
+  const Json gt = {
+      {"type", "unidiffgrasp.scene_gt"},
+      {"version", 1},
+      {"table", {{"top_z", kTableZ}, {"centre_xy", {0.72, 0.0}}, {"size_xy", {0.9, 1.4}}, {"thickness", 0.04}}},
+      {"camera", cameraToJson(cam)},
+      {"objects",
+       {{{"role", "target"}, {"category", "mug"}, {"mesh", "object_00.ply"}, {"mesh_frame", "base"},
+         {"face_parts", "object_00_parts.npy"}}}}};
+  writeJsonFileAtomic(dir / "gt" / "gt.json", gt);
+}
+
+void stepFor(SimWorld& world, BaxterMultiBody& baxter, double seconds) {
+  const long steps = std::lround(seconds / world.config().time_step);
+  for (long i = 0; i < steps; ++i) {
+    baxter.applyGravityCompensation();
+    world.step();
+  }
+}
+
+}  // namespace
+
+TEST(SimBaxter, EndpointMatchesKdlWhileHoldingJointTargets) {
+  const Robot r;
+  KinematicsWorkspace ws(r.model);
+  SimWorld world{SimConfig()};
+  BaxterMultiBody baxter(world, r.model, r.gripper, r.finger_effort);
+  for (const Arm arm : {Arm::Left, Arm::Right}) {
+    const ArmJoints lo = r.model.lowerLimits(arm), hi = r.model.upperLimits(arm);
+    for (const double t : {0.3, 0.5, 0.7}) {
+      ArmJoints q = lo + t * (hi - lo);
+      q[1] = r.model.neutral(arm)[1];  // keep the hand out of the torso
+      baxter.resetArm(arm, q);
+      stepFor(world, baxter, 0.5);
+      const Isometry3 sim = baxter.linkPose(r.model.tipLink(arm));
+      const Isometry3 kdl = forwardKinematics(r.model, ws, arm, q);
+      EXPECT_LT((sim.translation() - kdl.translation()).norm(), 0.003) << armName(arm) << " t " << t;
+      EXPECT_LT(rotationAngle(sim.linear(), kdl.linear()), 0.02) << armName(arm) << " t " << t;
+    }
+  }
+}
+
+TEST(SimBaxter, HoldsTheNeutralPoseAgainstGravity) {
+  const Robot r;
+  SimWorld world{SimConfig()};
+  BaxterMultiBody baxter(world, r.model, r.gripper, r.finger_effort);
+  stepFor(world, baxter, 2.0);
+  for (const Arm arm : {Arm::Left, Arm::Right}) {
+    const ArmJoints err = baxter.armJoints(arm) - r.model.neutral(arm);
+    EXPECT_LT(err.cwiseAbs().maxCoeff(), 0.01) << armName(arm) << ": " << err.transpose();
+    EXPECT_NEAR(baxter.gripperWidth(arm), r.gripper.widthMax(), 1e-3);
+  }
+}
+
+TEST(SimScene, BoxMugHasItsVolumeMassAndAnOpenHandle) {
+  test::TempDir dir;
+  writeMugScene(dir.path());
+  const SceneTruth truth = loadSceneTruth(dir.path());
+  const MeshMassProperties mp = meshMassProperties(truth.objects[0].mesh.vertices, truth.objects[0].mesh.triangles, "mug");
+  const double volume = 0.08 * 0.08 * 0.10 + 2 * 0.015 * 0.025 * 0.015 + 0.015 * 0.015 * 0.06;
+  EXPECT_NEAR(mp.volume, volume, 1e-9);
+
+  SimWorld world{SimConfig()};
+  const SceneBodies scene(world, truth, 0.8);
+  const SceneBodies::Object& mug = scene.objects()[0];
+  EXPECT_NEAR(mug.mass, world.config().object_density * volume, 1e-6);
+  EXPECT_GE(mug.pieces, 3u);
+  // A 3 mm ball in the hole touches nothing; one inside the bar collides.
+  auto touches = [&](const Eigen::Vector3d& p) {
+    btSphereShape ball(0.003f);
+    btCollisionObject probe;
+    probe.setCollisionShape(&ball);
+    probe.setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(static_cast<btScalar>(p.x()), static_cast<btScalar>(p.y()), static_cast<btScalar>(p.z()))));
+    struct Count : btCollisionWorld::ContactResultCallback {
+      int n = 0;
+      btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int, const btCollisionObjectWrapper*, int, int) override {
+        if (cp.getDistance() <= 0) ++n;
+        return 0;
+      }
+    } count;
+    world.dynamics().contactPairTest(&probe, mug.body, count);
+    return count.n > 0;
+  };
+  EXPECT_FALSE(touches(kHoleCentre)) << "the handle's hole is filled by " << mug.pieces << " hulls";
+  EXPECT_TRUE(touches(kBarCentre));
+}
+
+namespace {
+
+/// A top-down grasp of the box mug's bar handle by the left arm, fingers
+/// closing along base x across the 1.5 cm bar, fingertips 3 cm above the
+/// table; shifted by `offset` (base frame). Joints by solveIk.
+GraspPlan handleGrasp(const Robot& r, const Eigen::Vector3d& offset) {
+  KinematicsWorkspace ws(r.model);
+  ArmGrasp g;
+  g.arm = Arm::Left;
+  g.T_base_grasp.linear() << 0, 1, 0,  //
+      1, 0, 0,                         //
+      0, 0, -1;                        // x = base y, y = base x (closing), z = down (approach)
+  g.T_base_grasp.translation() = kMugAt + Eigen::Vector3d(0, 0.0725, 0.03) + offset;
+  g.width = 0.015;
+  g.open_width = r.gripper.widthMax();
+  Isometry3 T_pre = g.T_base_grasp;
+  T_pre.translation() -= r.gripper.pregraspDistance() * g.T_base_grasp.linear().col(2);
+  const IkResult grasp = solveIk(r.model, ws, g.arm, g.T_base_grasp);
+  const IkResult pre = solveIk(r.model, ws, g.arm, T_pre, IkConfig(), &grasp.q);
+  EXPECT_TRUE(grasp.solved() && pre.solved());
+  g.grasp = grasp.q;
+  g.pregrasp = pre.q;
+  return GraspPlan{false, {g}};
+}
+
+}  // namespace
+
+TEST(SimExecution, HandleGraspLiftsTheBoxMug) {
+  const Robot r;
+  test::TempDir dir;
+  writeMugScene(dir.path());
+  const SceneTruth truth = loadSceneTruth(dir.path());
+  GraspSimulation sim(truth, r.model, r.gripper, r.finger_effort, SimConfig());
+  const SimOutcome out = sim.execute(handleGrasp(r, Eigen::Vector3d::Zero()));
+  EXPECT_TRUE(out.success) << toJson(out).dump();
+  EXPECT_GE(out.lift_height, 0.10);
+  EXPECT_LE(out.lift_height, 0.16);
+  ASSERT_EQ(out.contacts.size(), 1u);
+  EXPECT_GT(out.contacts[0].pos_y, 0);
+  EXPECT_GT(out.contacts[0].neg_y, 0);
+  EXPECT_TRUE(out.lost_in.empty()) << out.lost_in;
+  EXPECT_TRUE(out.lift_ik_solved);
+  EXPECT_NEAR(out.sim_seconds, 0.3 + 2.0 + 1.0 + 0.8 + 1.5 + 2.0, 0.01);
+}
+
+TEST(SimExecution, TheSameGraspBesideTheMugLiftsNothing) {
+  const Robot r;
+  test::TempDir dir;
+  writeMugScene(dir.path());
+  const SceneTruth truth = loadSceneTruth(dir.path());
+  GraspSimulation sim(truth, r.model, r.gripper, r.finger_effort, SimConfig());
+  const SimOutcome out = sim.execute(handleGrasp(r, Eigen::Vector3d(0, 0.10, 0)));
+  EXPECT_FALSE(out.success);
+  EXPECT_LT(std::abs(out.lift_height), 0.01);
+  EXPECT_EQ(out.lost_in, "close");
+}
+
+TEST(SimCli, MissingResultFileIsOneLineAndNonZero) {
+  test::TempDir dir;
+  writeMugScene(dir.path());
+  const test::RunResult r = test::runProgram(UNIDIFF_SIM_EXE, {"--scene", dir.path().string(), "--result",
+                                                                (dir / "missing.json").string(), "--out", (dir / "o.json").string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o.json"));
+}
+
+TEST(SimCli, NoGraspResultIsOneLineAndNonZero) {
+  test::TempDir dir;
+  writeMugScene(dir.path());
+  writeJsonFileAtomic(dir / "r.json", Json{{"type", "unidiffgrasp.result"}, {"version", 1}, {"mode", "single"},
+                                           {"status", "no_grasp"}, {"reason", "nothing collision-free"}, {"grasps", Json::array()}});
+  const test::RunResult r = test::runProgram(UNIDIFF_SIM_EXE, {"--scene", dir.path().string(), "--result", (dir / "r.json").string(),
+                                                                "--out", (dir / "o.json").string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("no_grasp"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o.json"));
+}
+
+TEST(SimCli, ExecutesAResultFileAndWritesTheOutcome) {
+  const Robot r;
+  test::TempDir dir;
+  writeMugScene(dir.path());
+  const ArmGrasp g = handleGrasp(r, Eigen::Vector3d::Zero()).grasps[0];
+  Json joints, pre;
+  for (int k = 0; k < kArmJoints; ++k) {
+    joints[r.model.jointNames(g.arm)[static_cast<std::size_t>(k)]] = g.grasp[k];
+    pre[r.model.jointNames(g.arm)[static_cast<std::size_t>(k)]] = g.pregrasp[k];
+  }
+  const Json grasp = {{"arm", "left"}, {"T_base_grasp", matrix4ToJson(g.T_base_grasp.matrix())}, {"width", g.width},
+                      {"open_width", g.open_width}, {"joint_positions", joints}, {"pregrasp_joint_positions", pre}};
+  writeJsonFileAtomic(dir / "r.json", Json{{"type", "unidiffgrasp.result"}, {"version", 1}, {"mode", "single"},
+                                           {"status", "ok"}, {"grasps", {grasp}}});
+  const test::RunResult run = test::runProgram(UNIDIFF_SIM_EXE, {"--scene", dir.path().string(), "--result",
+                                                                  (dir / "r.json").string(), "--out", (dir / "o.json").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const Json o = readJsonFile(dir / "o.json");
+  EXPECT_EQ(o["type"], "unidiffgrasp.sim_outcome");
+  EXPECT_EQ(o["version"], 1);
+  EXPECT_TRUE(o["success"].get<bool>()) << o.dump();
+  EXPECT_NE(run.out.find("success"), std::string::npos) << run.out;
+}
+
+TEST(SimExecution, IsDeterministic) {
+  const Robot r;
+  test::TempDir dir;
+  writeMugScene(dir.path());
+  const SceneTruth truth = loadSceneTruth(dir.path());
+  const GraspPlan plan = handleGrasp(r, Eigen::Vector3d::Zero());
+  GraspSimulation a(truth, r.model, r.gripper, r.finger_effort, SimConfig());
+  GraspSimulation b(truth, r.model, r.gripper, r.finger_effort, SimConfig());
+  const SimOutcome oa = a.execute(plan), ob = b.execute(plan);
+  EXPECT_EQ(oa.lift_height, ob.lift_height);
+  EXPECT_EQ(oa.contacts[0].pos_y, ob.contacts[0].pos_y);
+  EXPECT_EQ(oa.contacts[0].width, ob.contacts[0].width);
+}
