@@ -38,11 +38,10 @@ int main(int argc, char** argv) {
     }
     const RobotModel robot = RobotModel::loadDefault();
     const GripperModel gripper = GripperModel::loadDefault();
-    const double finger_effort = readFingerEffort(modelsDir() / "baxter" / "gripper.json");
     const GraspPlan plan = readGraspPlan(result_file, robot);
     const SceneTruth scene = loadSceneTruth(scene_dir);
 
-    GraspSimulation sim(scene, robot, gripper, finger_effort, SimConfig());
+    GraspSimulation sim(scene, robot, gripper, SimConfig());
     int frame = 0;
     std::function<void(const GraspSimulation&)> on_frame;
     if (!frames_dir.empty()) {

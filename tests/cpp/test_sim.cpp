@@ -28,7 +28,6 @@ namespace {
 struct Robot {
   RobotModel model = RobotModel::loadDefault();
   GripperModel gripper = GripperModel::loadDefault();
-  double finger_effort = readFingerEffort(modelsDir() / "baxter" / "gripper.json");
 };
 
 // ---- a hand-made scene: a closed box "mug body" 8 x 8 x 10 cm with a bar
@@ -117,7 +116,7 @@ TEST(SimBaxter, EndpointMatchesKdlWhileHoldingJointTargets) {
   const Robot r;
   KinematicsWorkspace ws(r.model);
   SimWorld world{SimConfig()};
-  BaxterMultiBody baxter(world, r.model, r.gripper, r.finger_effort);
+  BaxterMultiBody baxter(world, r.model, r.gripper);
   for (const Arm arm : {Arm::Left, Arm::Right}) {
     const ArmJoints lo = r.model.lowerLimits(arm), hi = r.model.upperLimits(arm);
     for (const double t : {0.3, 0.5, 0.7}) {
@@ -136,7 +135,7 @@ TEST(SimBaxter, EndpointMatchesKdlWhileHoldingJointTargets) {
 TEST(SimBaxter, HoldsTheNeutralPoseAgainstGravity) {
   const Robot r;
   SimWorld world{SimConfig()};
-  BaxterMultiBody baxter(world, r.model, r.gripper, r.finger_effort);
+  BaxterMultiBody baxter(world, r.model, r.gripper);
   stepFor(world, baxter, 2.0);
   for (const Arm arm : {Arm::Left, Arm::Right}) {
     const ArmJoints err = baxter.armJoints(arm) - r.model.neutral(arm);
@@ -210,7 +209,7 @@ TEST(SimExecution, HandleGraspLiftsTheBoxMug) {
   test::TempDir dir;
   writeMugScene(dir.path());
   const SceneTruth truth = loadSceneTruth(dir.path());
-  GraspSimulation sim(truth, r.model, r.gripper, r.finger_effort, SimConfig());
+  GraspSimulation sim(truth, r.model, r.gripper, SimConfig());
   const SimOutcome out = sim.execute(handleGrasp(r, Eigen::Vector3d::Zero()));
   EXPECT_TRUE(out.success) << toJson(out).dump();
   EXPECT_GE(out.lift_height, 0.10);
@@ -228,7 +227,7 @@ TEST(SimExecution, TheSameGraspBesideTheMugLiftsNothing) {
   test::TempDir dir;
   writeMugScene(dir.path());
   const SceneTruth truth = loadSceneTruth(dir.path());
-  GraspSimulation sim(truth, r.model, r.gripper, r.finger_effort, SimConfig());
+  GraspSimulation sim(truth, r.model, r.gripper, SimConfig());
   const SimOutcome out = sim.execute(handleGrasp(r, Eigen::Vector3d(0, 0.10, 0)));
   EXPECT_FALSE(out.success);
   EXPECT_LT(std::abs(out.lift_height), 0.01);
@@ -289,8 +288,8 @@ TEST(SimExecution, IsDeterministic) {
   writeMugScene(dir.path());
   const SceneTruth truth = loadSceneTruth(dir.path());
   const GraspPlan plan = handleGrasp(r, Eigen::Vector3d::Zero());
-  GraspSimulation a(truth, r.model, r.gripper, r.finger_effort, SimConfig());
-  GraspSimulation b(truth, r.model, r.gripper, r.finger_effort, SimConfig());
+  GraspSimulation a(truth, r.model, r.gripper, SimConfig());
+  GraspSimulation b(truth, r.model, r.gripper, SimConfig());
   const SimOutcome oa = a.execute(plan), ob = b.execute(plan);
   EXPECT_EQ(oa.lift_height, ob.lift_height);
   EXPECT_EQ(oa.contacts[0].pos_y, ob.contacts[0].pos_y);

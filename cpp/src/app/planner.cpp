@@ -70,8 +70,9 @@ double halfDiagonal(const std::vector<Eigen::Vector3d>& points) {
 
 }  // namespace
 
-GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const Cloud& target, const Normalisation& norm,
-                                           const PlannerConfig& cfg, std::uint64_t seed) const {
+GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object,
+                                           const Cloud& target, const Normalisation& norm, const PlannerConfig& cfg,
+                                           std::uint64_t seed) const {
   const EnergyModelInfo& info = energy_.info();
   const EnergyCloud Pt = EnergyCloud::prepare(target, norm, info);
   const bool guided = cfg.method == GraspMethod::PartGuided;
@@ -86,6 +87,7 @@ GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const Cloud& ta
                             cfg.part_hit);
     out.on_part += a.on_part;
     if (cfg.method == GraspMethod::Filter && !a.on_part) continue;
+    if (!squeezes(gripper(), object, a.T_base_grasp, cfg.selection.min_squeeze)) continue;
     out.candidates.push_back({a.T_base_grasp, a.energy, guided ? s.energy_part[i] : 0.0});
   }
   return out;
@@ -118,7 +120,7 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   const Normalisation norm = Normalisation::fromObject(g.object, energy_.info().scale_m);
   const EnergyCloud P = EnergyCloud::prepare(g.object, norm, energy_.info());
   const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
-  Sampled s = sample(P, g.parts.front(), norm, cfg, seed);
+  Sampled s = sample(P, object, g.parts.front(), norm, cfg, seed);
   timer.mark("diffusion");
   const std::vector<Candidate>& candidates = s.candidates;
   const CloudCollider scene(collision_model_, cropToGrippers(g.scene, candidates, gripper()), cfg.collision);
@@ -128,14 +130,17 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
 
   r.candidates.emplace_back("samples", static_cast<long long>(s.all.size()));
   r.candidates.emplace_back("on_part", s.on_part);
-  if (cfg.method == GraspMethod::Filter) r.candidates.emplace_back("kept_on_part", static_cast<long long>(candidates.size()));
+  r.candidates.emplace_back(cfg.method == GraspMethod::Filter ? "on_part_squeezed" : "squeezed",
+                            static_cast<long long>(candidates.size()));
   r.candidates.emplace_back("collision_free", sel.collision_free);
   r.candidates.emplace_back("ik_tried", sel.ik_tried);
   r.candidates.emplace_back("chosen", sel.chosen ? 1 : 0);
   if (samples) *samples = std::move(s.all);
   if (!sel.chosen) {
     r.status = ResultStatus::NoGrasp;
-    r.reason = candidates.empty()            ? "no sample landed on the part"
+    r.reason = candidates.empty()            ? (cfg.method == GraspMethod::Filter
+                                                    ? "no sample on the part has something to squeeze between its pads"
+                                                    : "no sample has something to squeeze between its pads")
                : sel.collision_free == 0    ? "every candidate collides with the scene"
                                              : "no collision-free candidate is reachable by either arm";
     return;
@@ -155,8 +160,8 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   const bool baseline = cfg.method == GraspMethod::RandomRegions;
   const Regions regions = baseline ? randomFpsKnnRegions(g.object, cfg.dual.baseline_region_points, seed) : *g.regions;
   const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
-  Sampled left = sample(P, regions.left, norm, per_arm, regionSeed(seed, 0));
-  Sampled right = sample(P, regions.right, norm, per_arm, regionSeed(seed, 1));
+  Sampled left = sample(P, object, regions.left, norm, per_arm, regionSeed(seed, 0));
+  Sampled right = sample(P, object, regions.right, norm, per_arm, regionSeed(seed, 1));
   timer.mark("diffusion");
 
   std::vector<Candidate> both = left.candidates;
@@ -175,6 +180,7 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
     const std::string side = arms[a].first;
     r.candidates.emplace_back(side + ".samples", static_cast<long long>(arms[a].second->all.size()));
     r.candidates.emplace_back(side + ".on_part", arms[a].second->on_part);
+    r.candidates.emplace_back(side + ".squeezed", static_cast<long long>(arms[a].second->candidates.size()));
     r.candidates.emplace_back(side + ".energy_ok", funnels[a].second->energy_ok);
     r.candidates.emplace_back(side + ".collision_free", funnels[a].second->collision_free);
     r.candidates.emplace_back(side + ".ik_tried", funnels[a].second->ik_tried);
@@ -193,7 +199,9 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
     const ArmFunnel* empty = sel.left.reachable == 0 ? &sel.left : sel.right.reachable == 0 ? &sel.right : nullptr;
     if (empty) {
       const std::string side = empty == &sel.left ? "left" : "right";
-      r.reason = empty->energy_ok == 0        ? "no " + side + "-region sample is below the energy threshold"
+      r.reason = arms[empty == &sel.left ? 0 : 1].second->candidates.empty()
+                     ? "no " + side + "-region sample has something to squeeze between its pads"
+                 : empty->energy_ok == 0 ? "no " + side + "-region sample is below the energy threshold"
                  : empty->collision_free == 0 ? "every " + side + "-region candidate collides with the scene"
                                               : "no " + side + "-region candidate is reachable by the " + side + " arm";
     } else {

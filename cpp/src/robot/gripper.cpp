@@ -20,6 +20,8 @@ GripperModel GripperModel::load(const std::filesystem::path& file) {
   g.finger_length_ = requireNumber(doc, "finger_length", in);
   g.pregrasp_distance_ = requireNumber(doc, "pregrasp_distance", in);
   g.friction_ = requireNumber(doc, "friction", in);
+  g.finger_effort_ = requireNumber(doc, "finger_effort", in);
+  if (!(g.finger_effort_ > 0)) throw InputError(in, "finger_effort must be positive");
   if (!(g.width_min_ > 0 && g.width_max_ > g.width_min_)) throw InputError(in, "need 0 < width_min < width_max");
   g.T_hand_grasp_.translation() = requireVector(doc, "T_hand_grasp_xyz", in, 3);
   g.grasp_centre_ = requireVector(doc, "grasp_centre", in, 3);

@@ -38,13 +38,6 @@ Isometry3 toIsometry3(const KDL::Frame& F) {
   return T;
 }
 
-Isometry3 toEigen(const urdf::Pose& p) {
-  Isometry3 T = Isometry3::Identity();
-  T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  return T;
-}
-
 /// T := T * Rot(axis, q): rotation about an axis through T's origin.
 void rotateBy(Isometry3& T, const Eigen::Vector3d& axis, bool axis_is_z, double q) {
   const double c = std::cos(q), s = std::sin(q);
@@ -73,7 +66,7 @@ ArmKernel makeArmKernel(const RobotModel& model, Arm arm) {
   Isometry3 acc = Isometry3::Identity();
   int i = 0;
   for (const urdf::JointConstSharedPtr& j : joints) {
-    acc = acc * toEigen(j->parent_to_joint_origin_transform);
+    acc = acc * toIsometry(j->parent_to_joint_origin_transform);
     if (j->type == urdf::Joint::FIXED) continue;
     if (i >= kArmJoints || j->name != model.jointNames(arm)[i])
       throw InputError(in, "joint '" + j->name + "' is not the arm joint expected at position " + std::to_string(i));

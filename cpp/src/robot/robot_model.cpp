@@ -1,5 +1,7 @@
 #include "unidiff/robot/robot_model.hpp"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -165,6 +167,13 @@ bool RobotModel::withinLimits(Arm arm, const ArmJoints& q, double tol) const {
   if (!q.allFinite()) return false;
   const int a = armIndex(arm);
   return ((q.array() >= data_->lower[a].array() - tol) && (q.array() <= data_->upper[a].array() + tol)).all();
+}
+
+Isometry3 toIsometry(const urdf::Pose& p) {
+  Isometry3 T = Isometry3::Identity();
+  T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return T;
 }
 
 }  // namespace unidiff

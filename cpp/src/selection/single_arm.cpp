@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace unidiff {
@@ -51,7 +52,8 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
   return out;
 }
 
-double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp) {
+std::optional<double> closingExtent(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points,
+                                    const Isometry3& T_base_grasp) {
   const GripperBox* pad = nullptr;
   for (const GripperBox& b : gripper.boxes())
     if (b.name == "pad") pad = &b;
@@ -65,8 +67,19 @@ double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector
     lo = std::min(lo, q.y());
     hi = std::max(hi, q.y());
   }
-  if (!(hi >= lo)) return gripper.widthMax();
-  return std::clamp(hi - lo, gripper.widthMin(), gripper.widthMax());
+  if (!(hi >= lo)) return std::nullopt;
+  return hi - lo;
+}
+
+double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp) {
+  const auto extent = closingExtent(gripper, points, T_base_grasp);
+  return extent ? std::clamp(*extent, gripper.widthMin(), gripper.widthMax()) : gripper.widthMax();
+}
+
+bool squeezes(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp,
+              double min_squeeze) {
+  const auto extent = closingExtent(gripper, points, T_base_grasp);
+  return extent && *extent >= gripper.widthMin() + min_squeeze;
 }
 
 }  // namespace unidiff

@@ -23,13 +23,6 @@ namespace unidiff {
 
 namespace {
 
-Isometry3 poseToIsometry(const urdf::Pose& p) {
-  Isometry3 T = Isometry3::Identity();
-  T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  return T;
-}
-
 Eigen::Vector3d toEigen(const urdf::Vector3& v) { return {v.x, v.y, v.z}; }
 
 bool isMoving(const urdf::Joint& j) {
@@ -53,8 +46,7 @@ struct BaxterMultiBody::LinkGroup {
   Isometry3 T_head_com = Isometry3::Identity();       ///< centre of mass, principal axes: Bullet's link frame
 };
 
-BaxterMultiBody::BaxterMultiBody(SimWorld& world, const RobotModel& robot, const GripperModel& gripper,
-                                 double finger_effort)
+BaxterMultiBody::BaxterMultiBody(SimWorld& world, const RobotModel& robot, const GripperModel& gripper)
     : world_(world), gripper_(gripper) {
   const urdf::ModelInterface& model = robot.urdf();
   const std::string input = robot.path().string();
@@ -78,7 +70,7 @@ BaxterMultiBody::BaxterMultiBody(SimWorld& world, const RobotModel& robot, const
         if (isMoving(*j)) {
           children.emplace_back(child, j.get());
         } else if (j->type == urdf::Joint::FIXED) {
-          collect(child, T_head_link * poseToIsometry(j->parent_to_joint_origin_transform));
+          collect(child, T_head_link * toIsometry(j->parent_to_joint_origin_transform));
         } else {
           throw InputError(input, "joint " + j->name + ": only fixed, revolute and prismatic joints are simulated");
         }
@@ -96,7 +88,7 @@ BaxterMultiBody::BaxterMultiBody(SimWorld& world, const RobotModel& robot, const
     for (const auto& [link, T_head_link] : g->members) {
       if (!link->inertial) continue;
       mass += link->inertial->mass;
-      moment += link->inertial->mass * (T_head_link * poseToIsometry(link->inertial->origin)).translation();
+      moment += link->inertial->mass * (T_head_link * toIsometry(link->inertial->origin)).translation();
     }
     if (mass <= 0) {
       if (g->joint) throw InputError(input, "link " + g->head + " moves but has no mass");
@@ -109,7 +101,7 @@ BaxterMultiBody::BaxterMultiBody(SimWorld& world, const RobotModel& robot, const
       const urdf::Inertial& in = *link->inertial;
       Eigen::Matrix3d I_local;
       I_local << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-      const Isometry3 T_head_inertial = T_head_link * poseToIsometry(in.origin);
+      const Isometry3 T_head_inertial = T_head_link * toIsometry(in.origin);
       const Eigen::Matrix3d R = T_head_inertial.linear();
       const Eigen::Vector3d d = T_head_inertial.translation() - com;
       I += R * I_local * R.transpose() + in.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
@@ -136,7 +128,7 @@ BaxterMultiBody::BaxterMultiBody(SimWorld& world, const RobotModel& robot, const
     const LinkGroup& p = *groups_[static_cast<std::size_t>(g.parent)];
     // At q = 0 the child's head frame is the joint frame (URDF convention).
     const Isometry3 T_pcom_joint = p.T_head_com.inverse() * urdf_links_.at(g.joint->parent_link_name).second *
-                                   poseToIsometry(g.joint->parent_to_joint_origin_transform);
+                                   toIsometry(g.joint->parent_to_joint_origin_transform);
     const Isometry3 T_com_joint = g.T_head_com.inverse();
     const Eigen::Quaterniond rot_parent_to_this((T_com_joint.linear() * T_pcom_joint.linear().transpose()));
     const Eigen::Vector3d axis = T_com_joint.linear() * toEigen(g.joint->axis).normalized();
@@ -176,7 +168,7 @@ BaxterMultiBody::BaxterMultiBody(SimWorld& world, const RobotModel& robot, const
           default:
             throw InputError(input, "link " + link->name + ": mesh collision geometry is not simulated");
         }
-        compound->addChildShape(toBt(g.T_head_com.inverse() * T_head_link * poseToIsometry(c->origin)), shape.get());
+        compound->addChildShape(toBt(g.T_head_com.inverse() * T_head_link * toIsometry(c->origin)), shape.get());
         shapes_.push_back(std::move(shape));
       }
     }
@@ -222,7 +214,7 @@ BaxterMultiBody::BaxterMultiBody(SimWorld& world, const RobotModel& robot, const
       const int link = linkOfJoint(std::string(armName(arm)) + finger);
       const urdf::Joint& j = *groups_[static_cast<std::size_t>(link + 1)]->joint;
       const Isometry3 T_grasp_joint =
-          T_group_grasp.inverse() * urdf_links_.at(j.parent_link_name).second * poseToIsometry(j.parent_to_joint_origin_transform);
+          T_group_grasp.inverse() * urdf_links_.at(j.parent_link_name).second * toIsometry(j.parent_to_joint_origin_transform);
       const double axis_y = (T_grasp_joint.linear() * toEigen(j.axis).normalized()).y();
       if (T_grasp_joint.translation().y() > 0) {
         a.finger_pos_y = link;
@@ -241,7 +233,7 @@ BaxterMultiBody::BaxterMultiBody(SimWorld& world, const RobotModel& robot, const
     }
     for (const int link : {a.finger_pos_y, a.finger_neg_y}) {
       motors_[static_cast<std::size_t>(link)] = std::make_unique<btMultiBodyJointMotor>(
-          body_.get(), link, 0, toBt(finger_effort * cfg.time_step));
+          body_.get(), link, 0, toBt(gripper.fingerEffort() * cfg.time_step));
     }
   }
   for (const auto& m : motors_) {
@@ -251,12 +243,6 @@ BaxterMultiBody::BaxterMultiBody(SimWorld& world, const RobotModel& robot, const
     resetArm(arm, robot.neutral(arm));
     resetGripper(arm, gripper.widthMax());
   }
-}
-
-double readFingerEffort(const std::filesystem::path& gripper_file) {
-  const double effort = requireNumber(readJsonFile(gripper_file), "finger_effort", gripper_file.string());
-  if (!(effort > 0)) throw InputError(gripper_file.string(), "finger_effort must be positive");
-  return effort;
 }
 
 BaxterMultiBody::~BaxterMultiBody() {

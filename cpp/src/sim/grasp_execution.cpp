@@ -45,12 +45,12 @@ Json toJson(const SimOutcome& o) {
 }
 
 GraspSimulation::GraspSimulation(const SceneTruth& scene, const RobotModel& robot, const GripperModel& gripper,
-                                 double finger_effort, const SimConfig& cfg)
+                                 const SimConfig& cfg)
     : scene_(scene),
       robot_(robot),
       gripper_(gripper),
       world_(std::make_unique<SimWorld>(cfg)),
-      baxter_(std::make_unique<BaxterMultiBody>(*world_, robot, gripper, finger_effort)),
+      baxter_(std::make_unique<BaxterMultiBody>(*world_, robot, gripper)),
       bodies_(std::make_unique<SceneBodies>(*world_, scene, gripper.friction())) {}
 
 void GraspSimulation::step() {

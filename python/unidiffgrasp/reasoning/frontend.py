@@ -283,7 +283,7 @@ def _fmt_ms(ms: float) -> str:
     return f"{ms / 1000:.2f} s" if ms >= 1000 else f"{ms:.0f} ms"
 
 
-FUNNEL_ORDER = ["object_points", "part_points", "samples", "on_part", "kept_on_part", "energy_ok", "collision_free",
+FUNNEL_ORDER = ["object_points", "part_points", "samples", "on_part", "squeezed", "on_part_squeezed", "energy_ok", "collision_free",
                 "ik_tried", "reachable", "pairs", "pairs_visited", "pairs_collision_free", "chosen"]
 
 

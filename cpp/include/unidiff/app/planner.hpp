@@ -45,14 +45,15 @@ class GraspPlanner {
   GraspPlanner(const std::filesystem::path& weights, GripperModel gripper);
 
   /// The samples of one target region (part-guided, or unconstrained for the
-  /// baselines) in the base frame, and the candidates the method keeps.
+  /// baselines) in the base frame, and the candidates: those the method keeps
+  /// whose pads squeeze some of the observed `object` (squeezes()).
   struct Sampled {
     std::vector<SampledGrasp> all;
     std::vector<Candidate> candidates;
     long on_part = 0;
   };
-  Sampled sample(const EnergyCloud& P, const Cloud& target, const Normalisation& norm, const PlannerConfig& cfg,
-                 std::uint64_t seed) const;
+  Sampled sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object, const Cloud& target,
+                 const Normalisation& norm, const PlannerConfig& cfg, std::uint64_t seed) const;
   GraspResult graspResult(const Candidate& c, const ArmSolution& sol, const Camera& camera,
                           const std::vector<Eigen::Vector3d>& object, int part) const;
   /// Dual-arm tasks: part-guided diffusion on each region (the grounded ones,

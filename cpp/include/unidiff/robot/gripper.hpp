@@ -34,6 +34,7 @@ class GripperModel {
   double fingerLength() const { return finger_length_; }
   double pregraspDistance() const { return pregrasp_distance_; }  ///< back-off along -z (m)
   double friction() const { return friction_; }     ///< pad friction coefficient
+  double fingerEffort() const { return finger_effort_; }  ///< force limit of each finger (N)
   /// Grasp frame in the URDF's `<arm>_hand` frame.
   const Isometry3& T_hand_grasp() const { return T_hand_grasp_; }
   /// The grasp centre (midway between the pads at half the pad length), grasp frame.
@@ -51,7 +52,7 @@ class GripperModel {
 
  private:
   std::string name_;
-  double width_min_ = 0, width_max_ = 0, finger_length_ = 0, pregrasp_distance_ = 0, friction_ = 0;
+  double width_min_ = 0, width_max_ = 0, finger_length_ = 0, pregrasp_distance_ = 0, friction_ = 0, finger_effort_ = 0;
   Isometry3 T_hand_grasp_ = Isometry3::Identity();
   Eigen::Vector3d grasp_centre_ = Eigen::Vector3d::Zero();
   std::vector<GripperBox> boxes_;

@@ -15,6 +15,8 @@
 #include <kdl/tree.hpp>
 #include <urdf_model/model.h>
 
+#include "unidiff/common/transform.hpp"
+
 namespace unidiff {
 
 enum class Arm { Left, Right };
@@ -80,5 +82,8 @@ class RobotModel {
 /// (revolute/continuous -> rotation, prismatic -> translation, fixed -> none)
 /// and its inertia. Throws InputError naming `input` on floating/planar joints.
 KDL::Tree kdlTreeFromUrdf(const urdf::ModelInterface& model, const std::string& input);
+
+/// A URDF origin (position + quaternion) as a rigid transform.
+Isometry3 toIsometry(const urdf::Pose& p);
 
 }  // namespace unidiff

@@ -17,6 +17,11 @@ namespace unidiff {
 
 struct SelectionConfig {
   int max_ik_candidates = 24;  ///< IK is tried on at most this many collision-free candidates (lowest energy first)
+  /// m; what lies between the open pads must be this much wider than the
+  /// fully closed gap, or the fingers close on it without squeezing (the
+  /// labels' width_ok). A mug handle 10 mm thick cannot be held across its
+  /// thickness by pads that close to 16 mm.
+  double min_squeeze = 0.002;
   IkConfig ik;                 ///< per solve
 };
 
@@ -53,10 +58,19 @@ struct SingleArmSelection {
 SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, const CloudCollider& scene,
                                    const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg);
 
-/// Pad gap the gripper closes to on `points` (base frame): the extent along
-/// the grasp y axis of the points in the closing region (between the pads,
-/// within their length and depth), clamped to the gripper's range; the open
-/// width when no point lies there.
+/// The extent (m) along the grasp y axis of the `points` (base frame) in the
+/// closing region of the open gripper (between the pads, within their length
+/// and depth); nullopt when no point lies there.
+std::optional<double> closingExtent(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points,
+                                    const Isometry3& T_base_grasp);
+
+/// Pad gap the gripper closes to on `points`: closingExtent clamped to the
+/// gripper's range; the open width when no point lies there.
 double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp);
+
+/// Whether the fingers squeeze what lies between them: its closingExtent is at
+/// least widthMin + min_squeeze.
+bool squeezes(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp,
+              double min_squeeze);
 
 }  // namespace unidiff

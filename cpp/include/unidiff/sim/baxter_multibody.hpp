@@ -28,17 +28,13 @@ class btCollisionShape;
 
 namespace unidiff {
 
-/// gripper.json's `finger_effort` (N), the force limit of each finger motor
-/// (GripperModel does not carry it). Throws InputError naming the file.
-double readFingerEffort(const std::filesystem::path& gripper_file);
-
 class BaxterMultiBody {
  public:
   /// Adds the robot to `world` at the base frame (= world frame), every arm at
   /// its neutral pose and both grippers fully open; each finger pushes with at
-  /// most `finger_effort` (N). Throws InputError naming the URDF for a
-  /// geometry it cannot build (meshes) or a moving link without mass.
-  BaxterMultiBody(SimWorld& world, const RobotModel& robot, const GripperModel& gripper, double finger_effort);
+  /// most the gripper's finger effort (N). Throws InputError naming the URDF
+  /// for a geometry it cannot build (meshes) or a moving link without mass.
+  BaxterMultiBody(SimWorld& world, const RobotModel& robot, const GripperModel& gripper);
   /// Removes the robot from the world.
   ~BaxterMultiBody();
   BaxterMultiBody(const BaxterMultiBody&) = delete;

@@ -56,8 +56,7 @@ Json toJson(const SimOutcome& o);
 /// The world, the robot and the scene of one execution.
 class GraspSimulation {
  public:
-  GraspSimulation(const SceneTruth& scene, const RobotModel& robot, const GripperModel& gripper, double finger_effort,
-                  const SimConfig& cfg);
+  GraspSimulation(const SceneTruth& scene, const RobotModel& robot, const GripperModel& gripper, const SimConfig& cfg);
 
   const SceneTruth& scene() const { return scene_; }
   const SimWorld& world() const { return *world_; }
