@@ -31,7 +31,7 @@ class Painter {
     triangles_.push_back({{T_camera_base_ * a, T_camera_base_ * b, T_camera_base_ * c}, rgb});
   }
 
-  /// Fills the triangles far to near, each shaded by how squarely it faces the camera.
+  /// Fills the triangles far to near, each shaded by how squarely it faces the optical axis.
   void paintTriangles() {
     std::sort(triangles_.begin(), triangles_.end(), [](const Triangle& x, const Triangle& y) {
       return x.p[0].z() + x.p[1].z() + x.p[2].z() > y.p[0].z() + y.p[1].z() + y.p[2].z();
@@ -46,8 +46,9 @@ class Painter {
       }
       if (!visible) continue;
       const Eigen::Vector3d n = (t.p[1] - t.p[0]).cross(t.p[2] - t.p[0]);
-      const Eigen::Vector3d to_eye = -(t.p[0] + t.p[1] + t.p[2]) / 3;
-      const double lambert = n.norm() > 0 ? std::abs(n.normalized().dot(to_eye.normalized())) : 0;
+      // A headlight along the optical axis: one light direction for the whole
+      // image, so that the halves of a flat face shade alike.
+      const double lambert = n.norm() > 0 ? std::abs(n.normalized().z()) : 0;
       const Eigen::Vector3d c = t.colour * (0.35 + 0.65 * lambert);
       cv::fillConvexPoly(image_, px.data(), 3, cv::Scalar(c.z(), c.y(), c.x()), cv::LINE_AA);
     }
