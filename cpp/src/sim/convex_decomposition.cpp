@@ -1,10 +1,13 @@
 #include "unidiff/sim/convex_decomposition.hpp"
 
+#include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <string>
 
 #include <HACD/hacdHACD.h>
+#include <LinearMath/btConvexHullComputer.h>
 
 #include "unidiff/common/error.hpp"
 
@@ -78,6 +81,62 @@ void decomposeComponent(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i
   }
 }
 
+/// Volume enclosed by the closed triangles `faces` (divergence theorem).
+double shellVolume(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles, const std::vector<Eigen::Index>& faces) {
+  double six_v = 0;
+  for (const Eigen::Index f : faces) {
+    const Eigen::Vector3d a = vertices.row(triangles(f, 0)), b = vertices.row(triangles(f, 1)), c = vertices.row(triangles(f, 2));
+    six_v += a.dot(b.cross(c));
+  }
+  return std::abs(six_v) / 6;
+}
+
+/// The convex hull of the shell's vertices: its volume and at most
+/// `max_vertices` of its vertices, spread out by farthest-point sampling
+/// (Bullet's hull support mapping visits every vertex).
+std::pair<double, ConvexPiece> convexHull(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+                                          const std::vector<Eigen::Index>& faces, std::size_t max_vertices) {
+  std::vector<double> coords;
+  std::vector<bool> seen(static_cast<std::size_t>(vertices.rows()), false);
+  for (const Eigen::Index f : faces) {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Index v = triangles(f, k);
+      if (seen[static_cast<std::size_t>(v)]) continue;
+      seen[static_cast<std::size_t>(v)] = true;
+      for (int i = 0; i < 3; ++i) coords.push_back(vertices(v, i));
+    }
+  }
+  btConvexHullComputer hull;
+  hull.compute(coords.data(), 3 * sizeof(double), static_cast<int>(coords.size() / 3), 0, 0);
+  double six_v = 0;
+  for (int f = 0; f < hull.faces.size(); ++f) {
+    const btConvexHullComputer::Edge* first = &hull.edges[hull.faces[f]];
+    const btVector3& v0 = hull.vertices[first->getSourceVertex()];
+    for (const btConvexHullComputer::Edge* e = first->getNextEdgeOfFace(); e->getTargetVertex() != first->getSourceVertex();
+         e = e->getNextEdgeOfFace()) {
+      six_v += static_cast<double>(v0.dot(hull.vertices[e->getSourceVertex()].cross(hull.vertices[e->getTargetVertex()])));
+    }
+  }
+  std::vector<Eigen::Vector3d> all;
+  for (int i = 0; i < hull.vertices.size(); ++i)
+    all.emplace_back(static_cast<double>(hull.vertices[i].x()), static_cast<double>(hull.vertices[i].y()),
+                     static_cast<double>(hull.vertices[i].z()));
+  ConvexPiece kept;
+  if (!all.empty()) {
+    std::vector<double> d2(all.size(), std::numeric_limits<double>::max());
+    std::size_t next = 0;
+    while (kept.size() < std::min(max_vertices, all.size())) {
+      kept.push_back(all[next]);
+      double far = -1;
+      for (std::size_t i = 0; i < all.size(); ++i) {
+        d2[i] = std::min(d2[i], (all[i] - kept.back()).squaredNorm());
+        if (d2[i] > far) far = d2[i], next = i;
+      }
+    }
+  }
+  return {std::abs(six_v) / 6, std::move(kept)};
+}
+
 }  // namespace
 
 std::vector<ConvexPiece> decomposeConvex(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
@@ -87,7 +146,14 @@ std::vector<ConvexPiece> decomposeConvex(const Eigen::MatrixX3d& vertices, const
   // (touching boxes, say) are decomposed one shell at a time.
   std::vector<ConvexPiece> pieces;
   for (const auto& faces : connectedComponents(vertices.rows(), triangles)) {
-    decomposeComponent(vertices, triangles, faces, cfg, input, pieces);
+    // A shell that nearly fills its hull (a bottle's body, a box) is its hull:
+    // HACD would spend tens of seconds merging a smooth surface into the same.
+    auto [hull_volume, hull] = convexHull(vertices, triangles, faces, cfg.max_vertices_per_hull);
+    if (hull.size() >= 4 && shellVolume(vertices, triangles, faces) >= cfg.convex_shell_fill * hull_volume) {
+      pieces.push_back(std::move(hull));
+    } else {
+      decomposeComponent(vertices, triangles, faces, cfg, input, pieces);
+    }
   }
   if (pieces.empty()) throw InputError(input, "convex decomposition (HACD) gave no hull");
   return pieces;

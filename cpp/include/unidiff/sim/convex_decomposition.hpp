@@ -13,7 +13,8 @@ namespace unidiff {
 /// One convex piece: the vertices of its hull (same frame as the mesh).
 using ConvexPiece = std::vector<Eigen::Vector3d>;
 
-/// HACD of a closed triangle mesh, one connected component at a time. Deterministic for a given mesh
+/// Convex pieces of a closed triangle mesh, one connected component at a
+/// time: the component's hull when it nearly fills it, HACD otherwise. Deterministic for a given mesh
 /// and config. Throws InputError naming `input` when HACD gives no hull.
 std::vector<ConvexPiece> decomposeConvex(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
                                          const ConvexDecompositionConfig& cfg, const std::string& input);

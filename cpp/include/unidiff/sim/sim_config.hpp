@@ -27,6 +27,12 @@ struct ConvexDecompositionConfig {
   double volume_weight = 0.0;
   /// Vertices per hull at most (Bullet's convex-convex cost grows with them).
   std::size_t max_vertices_per_hull = 64;
+  /// A connected shell whose enclosed volume is at least this share of its
+  /// convex hull's is taken as that hull, without HACD (a bottle's body, cap
+  /// and neck; boxes; cylinders). HACD took 39 s on a 10.7k-triangle bottle
+  /// that its hulls describe as well; a mug's body (its cavity) and handle
+  /// (its hole) fill far less of their hulls and still go to HACD.
+  double convex_shell_fill = 0.9;
   /// Collision margin of each hull (m). Bullet rounds hulls outwards by it;
   /// its default 0.04 m would swell a mug handle by 4 cm.
   double hull_margin = 0.001;
