@@ -37,6 +37,7 @@ Json toJson(const SimOutcome& o) {
           {"finger_contacts", contacts},
           {"lost_in", o.lost_in.empty() ? Json(nullptr) : Json(o.lost_in)},
           {"lift_ik_solved", o.lift_ik_solved},
+          {"others_moved", o.others_moved},
           {"target_mass", o.target_mass},
           {"target_hulls", o.target_hulls},
           {"sim_seconds", o.sim_seconds},
@@ -106,6 +107,8 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
   for (const ArmGrasp& g : plan.grasps) baxter_->resetGripper(g.arm, g.open_width);
   for (long i = std::lround(cfg.settle_duration / cfg.time_step); i > 0; --i) advance();
   const double start_z = target->getCenterOfMassPosition().z();
+  std::vector<btVector3> others_start;
+  for (const auto& o : bodies_->objects()) others_start.push_back(o.body->getCenterOfMassPosition());
 
   std::vector<ArmMove> to_pregrasp, approach, hold_still;
   for (const ArmGrasp& g : plan.grasps) {
@@ -144,6 +147,11 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
   phase("hold", cfg.hold_duration, held, closed, true);
 
   out.lift_height = target->getCenterOfMassPosition().z() - start_z;
+  for (std::size_t i = 0; i < others_start.size(); ++i) {
+    if (i == scene_.target) continue;
+    const btVector3 moved = bodies_->objects()[i].body->getCenterOfMassPosition() - others_start[i];
+    out.others_moved = std::max(out.others_moved, static_cast<double>(moved.length()));
+  }
   for (const ArmGrasp& g : plan.grasps) {
     out.contacts.push_back({g.arm, world_->contactPoints(baxter_->finger(g.arm, 1), target, cfg.contact_distance),
                             world_->contactPoints(baxter_->finger(g.arm, -1), target, cfg.contact_distance),

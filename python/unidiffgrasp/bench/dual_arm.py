@@ -30,6 +30,7 @@ import json
 
 import numpy as np
 
+from .report import write_report
 from .single_arm import benchmark_parser, print_table, run_benchmark, summarise
 
 DUAL_ARM = ["basin", "keyboard", "laptop", "pot"]
@@ -69,6 +70,10 @@ def main(argv: list[str] | None = None) -> int:
     print_table(table, paper_cfr=PAPER_CFR, paper_gsr=PAPER_GSR, paper_row=PAPER_ROW, footer=FOOTER)
     for m, p in pairs.items():
         print(f"{m:<15} pairs in force closure {p['force_closure']:.2f}, median spread {1e3 * p['median_spread_m']:.0f} mm")
+    if args.report:
+        for f in write_report(args.report, "table2", table, PAPER_GSR, PAPER_CFR, PAPER_ROW,
+                              "Table 2 analogue: dual-arm, simulated Baxter"):
+            print(f"wrote {f}")
     if args.json:
         args.json.write_text(json.dumps({"table": table, "pairs": pairs, "trials": trials}, indent=1))
     return 0

@@ -33,6 +33,7 @@ from ..reasoning.frontend import grasp_exe
 from ..world.dataset import REPO
 from ..world.generate import make_scene
 from .judge import judge_grasps
+from .report import write_report
 
 SINGLE_ARM = ["bottle", "knife", "screwdriver", "pan", "mug", "pliers", "kettle"]
 METHODS = ["object", "filter", "part-guided"]
@@ -159,6 +160,7 @@ def benchmark_parser(doc: str, categories: list[str], trials: int, methods: list
     ap.add_argument("--part-reach", type=float, default=0.02, help="m (default: %(default)s)")
     ap.add_argument("--keep", type=Path, default=None, help="keep the scenes and results in this folder")
     ap.add_argument("--json", type=Path, default=None, help="also write the table here")
+    ap.add_argument("--report", type=Path, default=None, help="write the table as markdown and a bar chart (PNG) here")
     ap.add_argument("--no-sim", action="store_true", help="skip the simulated execution (no GSR)")
     ap.add_argument("extra", nargs="*", help="further unidiff_grasp flags (after --)")
     return ap
@@ -187,6 +189,10 @@ def main(argv: list[str] | None = None) -> int:
     trials = run_benchmark(args)
     table = summarise(trials, args.methods.split(","))
     print_table(table)
+    if args.report:
+        for f in write_report(args.report, "table1", table, PAPER_GSR, PAPER_CFR, PAPER_ROW,
+                              "Table 1 analogue: single-arm, simulated Baxter"):
+            print(f"wrote {f}")
     if args.json:
         args.json.write_text(json.dumps({"table": table, "trials": trials}, indent=1))
     return 0

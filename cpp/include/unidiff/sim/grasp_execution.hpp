@@ -44,6 +44,10 @@ struct SimOutcome {
   /// phase; "" when both fingers touched it from the close to the end.
   std::string lost_in;
   bool lift_ik_solved = false;     ///< the lifted pose was solved (else its best effort was used)
+  /// Largest displacement of another object's centre of mass (m): what the
+  /// arms knocked on the way (the planner checks the gripper at the grasp
+  /// pose only, not the arm's links or the approach).
+  double others_moved = 0;
   double target_mass = 0;          ///< kg
   std::size_t target_hulls = 0;    ///< convex pieces of the target's shape
   double sim_seconds = 0;          ///< simulated time (s)
