@@ -60,6 +60,8 @@ int main(int argc, char** argv) {
         std::printf("  %s gripper: %d / %d contact points on the +y / -y finger, pads %.1f mm apart\n", armName(c.arm),
                     c.pos_y, c.neg_y, 1e3 * c.width);
       }
+      std::printf("  at the grasp: %.1f mm from the planned pose, joints within %.3f rad\n",
+                  1e3 * o.approach_position_error, o.approach_joint_error);
       std::printf("  other objects moved by up to %.3f m\n", o.others_moved);
       std::printf("  target %.3f kg, %zu convex hulls; %.2f s simulated in %ld steps, %.2f s wall (%.2f s with set-up)\n",
                   o.target_mass, o.target_hulls, o.sim_seconds, o.steps, o.wall_seconds,

@@ -36,6 +36,8 @@ Json toJson(const SimOutcome& o) {
           {"lift_height", o.lift_height},
           {"finger_contacts", contacts},
           {"lost_in", o.lost_in.empty() ? Json(nullptr) : Json(o.lost_in)},
+          {"approach_position_error", o.approach_position_error},
+          {"approach_joint_error", o.approach_joint_error},
           {"lift_ik_solved", o.lift_ik_solved},
           {"others_moved", o.others_moved},
           {"target_mass", o.target_mass},
@@ -118,6 +120,11 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
   }
   phase("pregrasp", cfg.pregrasp_duration, to_pregrasp, openAt, false);
   phase("approach", cfg.approach_duration, approach, openAt, false);
+  for (const ArmGrasp& g : plan.grasps) {
+    const Isometry3 at = baxter_->linkPose(robot_.tipLink(g.arm));
+    out.approach_position_error = std::max(out.approach_position_error, (at.translation() - g.T_base_grasp.translation()).norm());
+    out.approach_joint_error = std::max(out.approach_joint_error, (baxter_->armJoints(g.arm) - g.grasp).cwiseAbs().maxCoeff());
+  }
   // Close along a minimum-jerk ramp to fully closed: the object, not the
   // target, stops the fingers, which then squeeze with their force limit.
   phase("close", cfg.close_duration, hold_still,

@@ -43,6 +43,12 @@ struct SimOutcome {
   /// touch the target, "lift" / "hold" when it left a finger during that
   /// phase; "" when both fingers touched it from the close to the end.
   std::string lost_in;
+  /// At the end of the approach: how far the grasp frame is from the planned
+  /// one (m) and the largest joint error (rad), over the grippers used. The
+  /// servos track free motion to well under a millimetre; more means the arm
+  /// was blocked (by the table, an object, itself).
+  double approach_position_error = 0;
+  double approach_joint_error = 0;
   bool lift_ik_solved = false;     ///< the lifted pose was solved (else its best effort was used)
   /// Largest displacement of another object's centre of mass (m): what the
   /// arms knocked on the way (the planner checks the gripper at the grasp
