@@ -121,11 +121,7 @@ BaxterMultiBody::BaxterMultiBody(SimWorld& world, const RobotModel& robot, const
   const LinkGroup& base = *groups_[0];
   body_ = std::make_unique<btMultiBody>(n_links, toBt(base.mass), toBt(base.inertia), true, false);
   body_->setBaseWorldTransform(toBt(base.T_head_com));
-  // No collisions between the robot's own links: the URDF's primitive link
-  // shapes overlap at reachable poses where the real arm's meshes do not (a
-  // shoulder cylinder against the elbow's blocked an arm 236 mm short of a
-  // bottle grasp), and the planner does not plan around self-collision.
-  body_->setHasSelfCollision(false);
+  body_->setHasSelfCollision(true);
   body_->setMaxCoordinateVelocity(toBt(kMaxJointSpeed));
   for (int i = 0; i < n_links; ++i) {
     const LinkGroup& g = *groups_[static_cast<std::size_t>(i + 1)];
