@@ -17,6 +17,7 @@
 #include "unidiff/common/paths.hpp"
 #include "unidiff/robot/inverse_kinematics.hpp"
 #include "unidiff/robot/kinematics.hpp"
+#include "unidiff/selection/single_arm.hpp"
 #include "unidiff/sim/baxter_multibody.hpp"
 #include "unidiff/sim/grasp_execution.hpp"
 #include "unidiff/sim/sim_world.hpp"
@@ -181,7 +182,7 @@ namespace {
 
 /// A top-down grasp of the box mug's bar handle by the left arm, fingers
 /// closing along base x across the 1.5 cm bar, fingertips 3 cm above the
-/// table; shifted by `offset` (base frame). Joints by solveIk.
+/// table; shifted by `offset` (base frame). Joints by the planner's reachWithArm.
 GraspPlan handleGrasp(const Robot& r, const Eigen::Vector3d& offset) {
   KinematicsWorkspace ws(r.model);
   ArmGrasp g;
@@ -192,25 +193,29 @@ GraspPlan handleGrasp(const Robot& r, const Eigen::Vector3d& offset) {
   g.T_base_grasp.translation() = kMugAt + Eigen::Vector3d(0, 0.0725, 0.03) + offset;
   g.width = 0.015;
   g.open_width = r.gripper.widthMax();
-  Isometry3 T_pre = g.T_base_grasp;
-  T_pre.translation() -= r.gripper.pregraspDistance() * g.T_base_grasp.linear().col(2);
-  const IkResult grasp = solveIk(r.model, ws, g.arm, g.T_base_grasp);
-  const IkResult pre = solveIk(r.model, ws, g.arm, T_pre, IkConfig(), &grasp.q);
-  EXPECT_TRUE(grasp.solved() && pre.solved());
-  g.grasp = grasp.q;
-  g.pregrasp = pre.q;
+  const auto reached = reachWithArm(r.model, ws, g.arm, g.T_base_grasp, r.gripper.pregraspDistance(), IkConfig());
+  EXPECT_TRUE(reached.has_value());
+  if (reached) {
+    g.grasp = reached->q_grasp;
+    g.pregrasp = reached->q_pregrasp;
+  }
   return GraspPlan{false, {g}};
 }
 
-}  // namespace
-
-TEST(SimExecution, HandleGraspLiftsTheBoxMug) {
+/// Executes the handle grasp shifted by `offset` on the box mug scene.
+SimOutcome executeOnBoxMug(const Eigen::Vector3d& offset) {
   const Robot r;
   test::TempDir dir;
   writeMugScene(dir.path());
   const SceneTruth truth = loadSceneTruth(dir.path());
   GraspSimulation sim(truth, r.model, r.gripper, SimConfig());
-  const SimOutcome out = sim.execute(handleGrasp(r, Eigen::Vector3d::Zero()));
+  return sim.execute(handleGrasp(r, offset));
+}
+
+}  // namespace
+
+TEST(SimExecution, HandleGraspLiftsTheBoxMug) {
+  const SimOutcome out = executeOnBoxMug(Eigen::Vector3d::Zero());
   EXPECT_TRUE(out.success) << toJson(out).dump();
   EXPECT_GE(out.lift_height, 0.10);
   EXPECT_LE(out.lift_height, 0.16);
@@ -223,12 +228,7 @@ TEST(SimExecution, HandleGraspLiftsTheBoxMug) {
 }
 
 TEST(SimExecution, TheSameGraspBesideTheMugLiftsNothing) {
-  const Robot r;
-  test::TempDir dir;
-  writeMugScene(dir.path());
-  const SceneTruth truth = loadSceneTruth(dir.path());
-  GraspSimulation sim(truth, r.model, r.gripper, SimConfig());
-  const SimOutcome out = sim.execute(handleGrasp(r, Eigen::Vector3d(0, 0.10, 0)));
+  const SimOutcome out = executeOnBoxMug(Eigen::Vector3d(0, 0.10, 0));
   EXPECT_FALSE(out.success);
   EXPECT_LT(std::abs(out.lift_height), 0.01);
   EXPECT_EQ(out.lost_in, "close");

@@ -78,6 +78,14 @@ std::optional<PairChoice> firstPair(const std::vector<PairCandidate>& left, cons
   return std::nullopt;
 }
 
+/// Ferrari-Canny epsilon of both grippers' contacts together.
+double pairEpsilon(const PairCandidate& a, const PairCandidate& b, const Eigen::Vector3d& centre,
+                   double characteristic_length, const ForceClosureConfig& fc) {
+  std::vector<Contact> four = a.contacts;
+  four.insert(four.end(), b.contacts.begin(), b.contacts.end());
+  return ferrariCannyEpsilon(four, centre, fc.friction, fc.cone_edges, characteristic_length);
+}
+
 }  // namespace
 
 std::optional<PairChoice> lowestEnergyPair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
@@ -92,13 +100,10 @@ std::optional<PairChoice> widestStablePair(const std::vector<PairCandidate>& lef
                                            const GripperCollisionModel& model, double clearance,
                                            const Eigen::Vector3d& centre, double characteristic_length,
                                            const ForceClosureConfig& fc, PairCounts* counts) {
-  std::vector<Contact> four;
   return firstPair(
       left, right, model, clearance, counts, [](const PairChoice& x, const PairChoice& y) { return x.distance > y.distance; },
       [&](PairChoice& p) {
-        four = left[p.left].contacts;
-        four.insert(four.end(), right[p.right].contacts.begin(), right[p.right].contacts.end());
-        p.epsilon = ferrariCannyEpsilon(four, centre, fc.friction, fc.cone_edges, characteristic_length);
+        p.epsilon = pairEpsilon(left[p.left], right[p.right], centre, characteristic_length, fc);
         return p.epsilon > fc.min_epsilon;
       });
 }
@@ -139,13 +144,9 @@ DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::ve
                              : lowestEnergyPair(offered[0], offered[1], scene.model(), clearance, &out.pairs);
   if (choice) {
     // The baseline's rule ignores force closure; its pair's epsilon is still measured, for comparison.
-    const double epsilon = widest ? choice->epsilon : [&] {
-      std::vector<Contact> four = offered[0][choice->left].contacts;
-      const auto& r = offered[1][choice->right].contacts;
-      four.insert(four.end(), r.begin(), r.end());
-      return ferrariCannyEpsilon(four, centroid, cfg.force_closure.friction, cfg.force_closure.cone_edges,
-                                 characteristic_length);
-    }();
+    const double epsilon = widest ? choice->epsilon
+                                  : pairEpsilon(offered[0][choice->left], offered[1][choice->right], centroid,
+                                                characteristic_length, cfg.force_closure);
     out.pair = DualArmPair{kept[0].index[choice->left], kept[1].index[choice->right], kept[0].solution[choice->left],
                            kept[1].solution[choice->right], epsilon, choice->distance};
   }

@@ -9,6 +9,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 import subprocess
 import tempfile
@@ -36,6 +37,7 @@ class GroundTruth:
     point_part: np.ndarray
 
     @classmethod
+    @functools.lru_cache(maxsize=4)  # every method of a trial is judged on the same scene
     def load(cls, scene_dir: Path) -> "GroundTruth":
         gt = json.loads((scene_dir / "gt" / "gt.json").read_text())
         target = next(o for o in gt["objects"] if o["role"] == "target")
