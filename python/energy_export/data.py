@@ -21,6 +21,7 @@ import numpy as np
 from .model import SCALE_M, ModelConfig, voxel_downsample
 
 SUPPORT = 0.15  # normalised units (15 mm): a grasp centre this close to a cloud point is seen by the view
+MINED = 4  # kind of the grasps mined from an energy's own samples (mine.py)
 KIND_COLUMNS = ("kind", "positive", "collision_free", "touching", "within_pads", "width_ok", "force_closure")
 
 
@@ -33,7 +34,7 @@ class LabelledObject:
     positive: np.ndarray  # (G,) bool
     part_plus: np.ndarray  # (G,) int part of each pad's contact, -1 none
     part_minus: np.ndarray
-    kind: np.ndarray  # (G,) 0 antipodal, 1 near surface, 2 perturbed positive, 3 given
+    kind: np.ndarray  # (G,) 0 antipodal, 1 near surface, 2 perturbed positive, 3 given, MINED (mine.py)
 
 
 @dataclass
@@ -44,25 +45,36 @@ class Example:
     positive: np.ndarray  # (G,) bool: positive and (for part clouds) on the part
     supported: np.ndarray  # (G,) bool
     is_part: bool
+    mined: np.ndarray  # (G,) bool: mined from an energy's own samples
+
+
+def _labels(folder: Path, grasps: str, labels: str, meta: str) -> tuple[np.ndarray, np.ndarray, dict]:
+    cols = json.loads((folder / meta).read_text())["columns"]
+    return np.load(folder / grasps).astype(np.float64), np.load(folder / labels), {c: i for i, c in enumerate(cols)}
 
 
 def load_object(folder: Path) -> LabelledObject:
+    """The object's views and labelled grasps, with the mined ones (kind MINED) appended when present."""
     meta = json.loads((folder / "meta.json").read_text())
-    lab_meta = json.loads((folder / "labels.json").read_text())
-    cols = {c: i for i, c in enumerate(lab_meta["columns"])}
-    labels = np.load(folder / "labels.npy")
+    T, labels, cols = _labels(folder, "grasps.npy", "labels.npy", "labels.json")
+    kind = labels[:, cols["kind"]].astype(np.int64)
+    blocks = [(T, labels, cols, kind)]
+    if (folder / "mined.json").exists():
+        T_m, lab_m, cols_m = _labels(folder, "mined.npy", "mined_labels.npy", "mined.json")
+        blocks.append((T_m, lab_m, cols_m, np.full(len(T_m), MINED)))
     views_npz = np.load(folder / "views.npz")
     ends = np.cumsum(views_npz["counts"])
     starts = ends - views_npz["counts"]
     pts, part = views_npz["points"], views_npz["part"]
+    column = lambda name: np.concatenate([lab[:, c[name]] for _, lab, c, _ in blocks])  # noqa: E731
     return LabelledObject(
         category=meta["category"], part_names=meta["part_names"],
         views=[(pts[a:b].astype(np.float32), part[a:b].astype(np.int16)) for a, b in zip(starts, ends)],
-        T=np.load(folder / "grasps.npy").astype(np.float64),
-        positive=labels[:, cols["positive"]] > 0.5,
-        part_plus=labels[:, cols["part_plus"]].astype(np.int64),
-        part_minus=labels[:, cols["part_minus"]].astype(np.int64),
-        kind=labels[:, cols["kind"]].astype(np.int64))
+        T=np.concatenate([b[0] for b in blocks]),
+        positive=column("positive") > 0.5,
+        part_plus=column("part_plus").astype(np.int64),
+        part_minus=column("part_minus").astype(np.int64),
+        kind=np.concatenate([b[3] for b in blocks]))
 
 
 def object_folders(root: Path) -> list[Path]:
@@ -121,4 +133,4 @@ def make_example(obj: LabelledObject, view: int | None, cfg: ModelConfig, grasp_
     if is_part:  # a positive counts for the part cloud only if both pads touch it and the view sees it
         positive &= sup
     return Example(cloud=cloud, R=R.astype(np.float32), t=t.astype(np.float32), positive=positive,
-                   supported=sup, is_part=is_part)
+                   supported=sup, is_part=is_part, mined=obj.kind == MINED)

@@ -9,7 +9,10 @@ of that perturbation: loss |sigma dE/dphi - z|^2.
 Ranking: at k = 0 the energy of labelled positives should lie below that
 of labelled negatives (collisions, slips, pads off the object) seen by the
 same view: loss softplus(E_pos - E_neg) over all pairs. The labels come
-from the C++ runtime's collision and force-closure code.
+from the C++ runtime's collision and force-closure code. Where an object has
+grasps mined from an energy's own Langevin samples (``energy_export.mine``),
+a share of the negatives is drawn from those: the low basins sampling
+actually finds that are not grasps.
 
 Examples are partial views of the training objects, the whole object (all
 views together) a share of the time, and, a share of the time, part-only clouds (named parts and ball-shaped sub-regions) so that
@@ -46,6 +49,7 @@ class TrainConfig:
     dsm_grasps: int = 96  # perturbed positives per example
     rank_grasps: int = 48  # positives and as many negatives per example for the ranking term
     rank_weight: float = 1.0
+    mined_share: float = 0.5  # share of the ranking negatives drawn from mined ones (mine.py), where there are
     part_share: float = 0.3
     whole_share: float = 0.25  # examples that see the whole object (all views together)
     lr: float = 1e-3
@@ -91,12 +95,15 @@ def dsm_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator) 
     return ((s * g - z) ** 2).mean()
 
 
-def rank_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator) -> torch.Tensor | None:
+def rank_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator,
+              mined_share: float = 0.0) -> torch.Tensor | None:
     pos = np.flatnonzero(ex.positive & ex.supported)
     neg = np.flatnonzero(~ex.positive & ex.supported)
     if len(pos) == 0 or len(neg) == 0:
         return None
-    idx = np.concatenate([rng.choice(pos, n), rng.choice(neg, n)])
+    mined = np.flatnonzero(~ex.positive & ex.supported & ex.mined)
+    n_mined = int(round(n * mined_share)) if len(mined) else 0
+    idx = np.concatenate([rng.choice(pos, n), rng.choice(mined, n_mined), rng.choice(neg, n - n_mined)])
     e = model(torch.from_numpy(ex.R[idx]), torch.from_numpy(ex.t[idx]), torch.zeros(2 * n),
               torch.from_numpy(ex.cloud))
     return torch.nn.functional.softplus(e[:n, None] - e[None, n:]).mean()
@@ -189,7 +196,7 @@ def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None =
             if ex is None:
                 continue
             ld = dsm_loss(model, ex, cfg.dsm_grasps, rng)
-            lr_ = None if ex.is_part else rank_loss(model, ex, cfg.rank_grasps, rng)
+            lr_ = None if ex.is_part else rank_loss(model, ex, cfg.rank_grasps, rng, cfg.mined_share)
             terms = [t for t in (ld, None if lr_ is None else cfg.rank_weight * lr_) if t is not None]
             if not terms:
                 continue

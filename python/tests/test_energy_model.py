@@ -3,6 +3,7 @@ differences, clouds prepared as the runtime prepares them, and the tiny
 configuration trained, exported and read back end to end."""
 import json
 import struct
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -116,3 +117,39 @@ def test_export_round_trip_and_corrupt_files_are_refused(tiny_run):
     n = struct.unpack("<I", raw[8:12])[0]
     head = json.loads(raw[12:12 + n])
     assert head["data_floats"] * 4 == len(raw) - 12 - n
+
+
+def test_mined_samples_are_labelled_on_the_mesh_appended_to_the_object_and_trained_on(tiny_run, tmp_path):
+    import shutil
+
+    from energy_export.bench import bench_exe
+    from energy_export.data import MINED, load_object, object_folders
+    from energy_export.mine import mine
+
+    if not bench_exe().exists():
+        pytest.fail(f"{bench_exe()} is not built: run scripts/setup.sh (or set UNIDIFF_BENCH_EXE)")
+    root, _ = tiny_run
+    model, _ = load_checkpoint(root / "tiny.pt")
+    write_weights(model, tmp_path / "tiny.bin", {"steps": 60})
+    shutil.copytree(root / "data", tmp_path / "data")
+    folders = object_folders(tmp_path / "data")
+    before = [load_object(f) for f in folders]
+    report = mine([tmp_path / "data"], tmp_path / "tiny.bin", samples=8, views=2, jobs=2, log=lambda m: None)
+    assert report["objects"] == len(folders) and report["samples"] == 16 * len(folders)
+    for f, old in zip(folders, before):
+        meta = json.loads((f / "mined.json").read_text())
+        assert meta["views"][0]["part"] is None  # view 0 unconstrained, view 1 guided onto a named part
+        assert meta["views"][1]["part"] in old.part_names
+        obj = load_object(f)
+        mined = obj.kind == MINED
+        assert mined.sum() == 16 and len(obj.T) == len(old.T) + 16
+        assert np.array_equal(obj.T[~mined], old.T) and np.array_equal(obj.positive[~mined], old.positive)
+        assert obj.positive[mined].sum() == meta["positives"]
+        assert np.allclose(obj.T[mined][:, 3], [0, 0, 0, 1])  # rigid transforms, not garbage
+        assert np.allclose(np.linalg.det(obj.T[mined][:, :3, :3]), 1, atol=1e-4)
+    # a tiny model samples mostly bad grasps: most mined samples are negatives
+    negatives = sum(int((~o.positive & (o.kind == MINED)).sum()) for o in map(load_object, folders))
+    assert negatives > 8 * len(folders)
+    assert mine([tmp_path / "data"], tmp_path / "tiny.bin", 8, 2, 2, lambda m: None)["objects"] == 0  # resumed
+    cfg = replace(PRESETS["tiny"], steps=8, val_every=8, mined_share=0.5)
+    assert train([tmp_path / "data"], tmp_path / "mined.pt", cfg)["steps"] == 8

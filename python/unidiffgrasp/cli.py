@@ -33,7 +33,7 @@ def _cmd_scene(args: argparse.Namespace) -> int:
     t = out.timing_s
     vis = ", ".join(f"{p} {out.scene.visibility.get(p, 0):.2f}" for p in out.scene.task_parts)
     print(
-        f"{args.out}: {args.category} seed {args.seed}, {len(out.scene.objects) - 1} distractors, "
+        f"{args.out}: {args.category} seed {args.seed}, {len(out.scene.distractors)} distractors, "
         f"parts visible {vis}; {t['total']:.2f} s (layout {t['layout']:.2f}, render {t['render']:.2f}, "
         f"noise {t['noise']:.2f}, write {t['write']:.2f})"
     )

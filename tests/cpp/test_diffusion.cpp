@@ -1,9 +1,13 @@
 // Annealed Langevin sampling on the shipped energy: seeded, pulled onto the
-// cloud, and steered onto a part by part guidance.
+// cloud, steered onto a part by part guidance, and kept out of the table by
+// the support-plane barrier.
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "support/support.hpp"
 #include "unidiff/diffusion/langevin.hpp"
+#include "unidiff/diffusion/support_plane.hpp"
 #include "unidiff/energy/energy_cloud.hpp"
 #include "unidiff/energy/energy_weights.hpp"
 #include "unidiff/energy/grasp_energy.hpp"
@@ -101,4 +105,94 @@ TEST(Langevin, PartGuidanceSteersSamplesOntoThePart) {
   EXPECT_GT(guided_share, free_share + 0.2);
   EXPECT_EQ(guided.energy_part.size(), guided.poses.size());
   EXPECT_EQ(guided.evaluations, 2L * 48 * 30);
+}
+
+namespace {
+
+/// A flat bar, 20 x 3 x 1.5 cm, lying on the plane z = 0 (base frame,
+/// metres), as a camera above sees it: its top and sides.
+std::vector<Eigen::Vector3d> flatBar() {
+  std::vector<Eigen::Vector3d> pts;
+  for (double x = -0.10; x <= 0.10; x += 0.004) {
+    for (double y = -0.015; y <= 0.015; y += 0.004) pts.emplace_back(x, y, 0.015);
+    for (double z = 0.0; z <= 0.015; z += 0.004) {
+      pts.emplace_back(x, -0.015, z);
+      pts.emplace_back(x, 0.015, z);
+    }
+  }
+  return pts;
+}
+
+Normalisation barNormalisation(const std::vector<Eigen::Vector3d>& pts) {
+  Normalisation n;
+  for (const auto& p : pts) n.centre += p;
+  n.centre /= static_cast<double>(pts.size());
+  n.scale = 0.1;
+  return n;
+}
+
+EnergyCloud barCloud(const std::vector<Eigen::Vector3d>& pts, const Normalisation& n) {
+  Eigen::Matrix3Xf m(3, static_cast<long>(pts.size()));
+  for (std::size_t i = 0; i < pts.size(); ++i) m.col(static_cast<long>(i)) = n.toUnits(pts[i]);
+  return EnergyCloud(m);
+}
+
+}  // namespace
+
+TEST(SupportPlane, GradientMatchesFiniteDifferencesOnTheManifold) {
+  const std::vector<Eigen::Vector3d> bar = flatBar();
+  const Normalisation n = barNormalisation(bar);
+  const SupportPlaneGuard guard(Eigen::Vector3d(0.1, -0.2, 1.0), 0.01, GripperModel::loadDefault(), n, SupportPlaneConfig());
+  std::mt19937_64 rng(5);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  int active = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    GraspPose H;
+    H.R = Eigen::Quaternionf(normal(rng), normal(rng), normal(rng), normal(rng)).normalized().toRotationMatrix();
+    H.t = Eigen::Vector3f(normal(rng), normal(rng), normal(rng)) * 0.3f;
+    PoseTangent g;
+    const float e = guard.evaluate(H, &g);
+    if (e <= 0) continue;  // every point above the margin: nothing to compare
+    ++active;
+    for (int a = 0; a < 6; ++a) {
+      const float h = 1e-3f;
+      PoseTangent d = PoseTangent::Zero();
+      d[a] = h;
+      const float fd = (guard.evaluate(applyTangent(H, d), nullptr) - guard.evaluate(applyTangent(H, -d), nullptr)) / (2 * h);
+      EXPECT_NEAR(g[a], fd, 2e-2f * std::max(1.0f, std::abs(fd))) << "trial " << trial << " axis " << a;
+    }
+  }
+  EXPECT_GE(active, 5);
+}
+
+TEST(SupportPlane, KeepsSampledGrippersOutOfTheTableUnderAFlatBar) {
+  // The energy only ever saw objects alone: without the barrier almost every
+  // sample on a bar lying on the table puts a finger under it, through the
+  // table (1 of 48 clear on the shipped weights); with it, almost none does
+  // (46 of 48), and about a quarter are grasps of the bar from above, the
+  // grasp centre within 1.5 cm of it (the rest hover higher and have
+  // nothing between their pads, which selection drops).
+  const std::vector<Eigen::Vector3d> bar = flatBar();
+  const Normalisation n = barNormalisation(bar);
+  const EnergyCloud P = barCloud(bar, n);
+  const SupportPlaneGuard guard(Eigen::Vector3d::UnitZ(), 0.0, GripperModel::loadDefault(), n, SupportPlaneConfig());
+  struct Counts {
+    int clear = 0, grasps = 0;
+  };
+  auto count = [&](const LangevinSamples& s) {
+    Counts c;
+    for (const GraspPose& H : s.poses) {
+      const bool clear = guard.clearance(H) > -0.002f / 0.1f;  // no gripper point more than 2 mm down
+      const float d = (P.points().colwise() - energy().centre(H)).colwise().norm().minCoeff();
+      c.clear += clear;
+      c.grasps += clear && d < 0.15f;
+    }
+    return c;
+  };
+  const Counts without = count(sampleLangevin(energy(), P, nullptr, small(), 21));
+  const Counts with = count(sampleLangevin(energy(), P, nullptr, small(), 21, &guard));
+  EXPECT_GE(with.clear, 40) << "without the barrier " << without.clear;
+  EXPECT_LE(without.clear, 8);
+  EXPECT_GE(with.grasps, 8) << "without the barrier " << without.grasps;
+  EXPECT_GE(with.grasps, without.grasps + 6);
 }

@@ -145,6 +145,31 @@ TEST(SimBaxter, HoldsTheNeutralPoseAgainstGravity) {
   }
 }
 
+TEST(SimBaxter, AnArmReachesAPoseWhereItsUrdfCylindersOverlapTheirGrandparent) {
+  // A planned pre-grasp of a bottle (shoulder raised, elbow bent): the upper
+  // elbow's and the upper shoulder's URDF cylinders overlap there, which
+  // stopped the arm 0.24 m short while links collided with their grandparents.
+  const Robot r;
+  SimWorld world{SimConfig()};
+  BaxterMultiBody baxter(world, r.model, r.gripper);
+  ArmJoints goal;
+  goal << -0.2867, 0.7562, -0.7956, 1.8825, -1.8846, 1.6067, 1.3183;
+  const ArmJoints start = r.model.neutral(Arm::Left);
+  const long steps = std::lround(2.0 / world.config().time_step);
+  for (long i = 1; i <= steps; ++i) {
+    const double s = static_cast<double>(i) / static_cast<double>(steps);
+    baxter.setArmTarget(Arm::Left, start + s * (goal - start), (goal - start) / 2.0);
+    baxter.applyGravityCompensation();
+    world.step();
+  }
+  baxter.setArmTarget(Arm::Left, goal, ArmJoints::Zero());
+  stepFor(world, baxter, 0.5);
+  const ArmJoints err = baxter.armJoints(Arm::Left) - goal;
+  std::string touching;
+  for (const auto& [a, b] : world.touchingPairs(0.001)) touching += baxter.linkName(a) + "|" + baxter.linkName(b) + " ";
+  EXPECT_LT(err.cwiseAbs().maxCoeff(), 0.01) << err.transpose() << "; touching: " << touching;
+}
+
 TEST(SimScene, BoxMugHasItsVolumeMassAndAnOpenHandle) {
   test::TempDir dir;
   writeMugScene(dir.path());
@@ -224,7 +249,10 @@ TEST(SimExecution, HandleGraspLiftsTheBoxMug) {
   EXPECT_GT(out.contacts[0].neg_y, 0);
   EXPECT_TRUE(out.lost_in.empty()) << out.lost_in;
   EXPECT_TRUE(out.lift_ik_solved);
-  EXPECT_NEAR(out.sim_seconds, 0.3 + 2.0 + 1.0 + 0.8 + 1.5 + 2.0, 0.01);
+  EXPECT_TRUE(out.via_ik_solved);
+  EXPECT_TRUE(out.approach_contacts.empty()) << toJson(out).dump();  // nothing but air around the open gripper
+  // settle, via, pre-grasp, approach, close, lift, hold
+  EXPECT_NEAR(out.sim_seconds, 0.3 + 1.5 + 1.0 + 1.0 + 0.8 + 1.5 + 2.0, 0.01);
 }
 
 TEST(SimExecution, TheSameGraspBesideTheMugLiftsNothing) {

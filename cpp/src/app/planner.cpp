@@ -1,5 +1,9 @@
 #include "unidiff/app/planner.hpp"
 
+#include <algorithm>
+#include <limits>
+#include <optional>
+
 #include <Eigen/Geometry>
 
 #include "unidiff/collision/cloud_collider.hpp"
@@ -62,6 +66,14 @@ namespace {
 /// Mixes the run's seed into a distinct stream per target region.
 std::uint64_t regionSeed(std::uint64_t seed, std::size_t region) { return seed + 0x9E3779B97F4A7C15ull * region; }
 
+/// The object lies above the plane (its lowest observed point at most 2 cm
+/// below it, for depth noise): the plane is what it stands on, not a wall.
+bool standsOn(const std::vector<Eigen::Vector3d>& object, const Plane& plane) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& p : object) lowest = std::min(lowest, plane.signedDistance(p));
+  return !object.empty() && lowest > -0.02;
+}
+
 double halfDiagonal(const std::vector<Eigen::Vector3d>& points) {
   Eigen::AlignedBox3d box;
   for (const auto& p : points) box.extend(p);
@@ -71,12 +83,18 @@ double halfDiagonal(const std::vector<Eigen::Vector3d>& points) {
 }  // namespace
 
 GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object,
-                                           const Cloud& target, const Normalisation& norm, const PlannerConfig& cfg,
+                                           const Cloud& target, const std::optional<Plane>& table,
+                                           const Normalisation& norm, const PlannerConfig& cfg,
                                            std::uint64_t seed) const {
   const EnergyModelInfo& info = energy_.info();
   const EnergyCloud Pt = EnergyCloud::prepare(target, norm, info);
   const bool guided = cfg.method == GraspMethod::PartGuided;
-  const LangevinSamples s = sampleLangevin(energy_, P, guided ? &Pt : nullptr, cfg.diffusion, seed);
+  std::optional<SupportPlaneGuard> support;
+  if (cfg.diffusion.support.enabled && table && standsOn(object, *table)) {
+    support.emplace(table->normal, table->offset, gripper(), norm, cfg.diffusion.support);
+  }
+  const LangevinSamples s = sampleLangevin(energy_, P, guided ? &Pt : nullptr, cfg.diffusion, seed,
+                                           support ? &*support : nullptr);
   Sampled out;
   out.all.resize(s.poses.size());
   for (std::size_t i = 0; i < s.poses.size(); ++i) {
@@ -120,7 +138,7 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   const Normalisation norm = Normalisation::fromObject(g.object, energy_.info().scale_m);
   const EnergyCloud P = EnergyCloud::prepare(g.object, norm, energy_.info());
   const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
-  Sampled s = sample(P, object, g.parts.front(), norm, cfg, seed);
+  Sampled s = sample(P, object, g.parts.front(), g.table, norm, cfg, seed);
   timer.mark("diffusion");
   const std::vector<Candidate>& candidates = s.candidates;
   const CloudCollider scene(collision_model_, cropToGrippers(g.scene, candidates, gripper()), cfg.collision);
@@ -160,8 +178,8 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   const bool baseline = cfg.method == GraspMethod::RandomRegions;
   const Regions regions = baseline ? randomFpsKnnRegions(g.object, cfg.dual.baseline_region_points, seed) : *g.regions;
   const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
-  Sampled left = sample(P, object, regions.left, norm, per_arm, regionSeed(seed, 0));
-  Sampled right = sample(P, object, regions.right, norm, per_arm, regionSeed(seed, 1));
+  Sampled left = sample(P, object, regions.left, g.table, norm, per_arm, regionSeed(seed, 0));
+  Sampled right = sample(P, object, regions.right, g.table, norm, per_arm, regionSeed(seed, 1));
   timer.mark("diffusion");
 
   std::vector<Candidate> both = left.candidates;

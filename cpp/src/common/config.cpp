@@ -56,6 +56,9 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   addd("init-spread", d.init_spread, "std of the initial grasp-centre offset from a target point (units of 0.1 m)");
   addd("max-translation", d.max_translation, "clip of one translation step (units of 0.1 m)");
   addd("max-rotation", d.max_rotation, "clip of one rotation step (rad)");
+  addd("support", d.support.enabled, "keep the grippers above the table plane while sampling (a barrier on the energy)");
+  addd("support-margin", d.support.margin_m, "m; gripper points are pushed up until this far above the table plane");
+  addd("support-weight", d.support.weight, "stiffness of the table barrier (per (0.1 m)^2)");
 
   auto addc = adder("collision", "Collision (gripper against the scene cloud)");
   addc("point-radius", cfg.collision.point_radius, "m; each scene point is a sphere of this radius");

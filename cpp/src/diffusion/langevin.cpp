@@ -27,7 +27,7 @@ void clip(PoseTangent& phi, float max_t, float max_w) {
 }  // namespace
 
 LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& object, const EnergyCloud* part,
-                               const LangevinConfig& cfg, std::uint64_t seed) {
+                               const LangevinConfig& cfg, std::uint64_t seed, const SupportPlaneGuard* support) {
   if (cfg.samples <= 0 || cfg.annealed_steps < 0 || cfg.refine_steps < 0) {
     throw std::invalid_argument("sampleLangevin: samples must be positive and step counts non-negative");
   }
@@ -64,9 +64,11 @@ LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& obj
       out.evaluations += cfg.samples;
     }
     const float sq = std::sqrt(c) * noise;
+    PoseTangent g_support = PoseTangent::Zero();
     for (std::size_t i = 0; i < n; ++i) {
       const PoseTangent& g = (part && e_part[i] > e_obj[i]) ? g_part[i] : g_obj[i];
-      PoseTangent phi = -0.5f * c * g;
+      if (support) support->evaluate(out.poses[i], &g_support);
+      PoseTangent phi = -0.5f * c * (g + g_support);
       if (sq > 0.0f)
         for (int a = 0; a < 6; ++a) phi[a] += sq * normal(rng);
       clip(phi, cfg.max_translation, cfg.max_rotation);

@@ -111,13 +111,14 @@ GroundedScene ground(const GroundingInputs& in, const GroundingConfig& cfg) {
     out.object_from_mask = true;
   }
   timer.mark("points");
+  out.table = fitTablePlane(scene_base, cfg);
+  timer.mark("table_plane");
 
   if (!object_mask) {
     // --- object recovery (PCL): table plane, then the cluster holding the part
     Cloud all_parts;
     for (const auto& p : parts_raw) all_parts += p;
-    const std::optional<Plane> table = fitTablePlane(scene_base, cfg);
-    const Cloud above = table ? pointsAbove(scene_base, *table, cfg.plane_distance) : scene_base;
+    const Cloud above = out.table ? pointsAbove(scene_base, *out.table, cfg.plane_distance) : scene_base;
     out.counts["points_above_table"] = static_cast<long long>(above.size());
     object_raw = clusterAroundPart(above, voxelDownsample(all_parts, cfg.scene_voxel), cfg);
     if (object_raw.empty()) {

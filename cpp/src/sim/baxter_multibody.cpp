@@ -33,6 +33,37 @@ bool isMoving(const urdf::Joint& j) {
 // velocity targets never come near Bullet's default cap of 100.
 constexpr double kMaxJointSpeed = 10.0;
 
+/// A link of the robot that does not collide with the links at most
+/// kSelfCollisionSkip joints above or below it in the tree. Bullet's own
+/// collider skips the parent only; the URDF's cylinders are coarser than the
+/// real links and overlap their grandparent within the joint limits (the
+/// upper elbow and the upper shoulder at a raised shoulder), which would
+/// stop an arm where the real one moves freely.
+class RobotLinkCollider : public btMultiBodyLinkCollider {
+ public:
+  RobotLinkCollider(btMultiBody* body, int link) : btMultiBodyLinkCollider(body, link) {}
+
+  bool checkCollideWithOverride(const btCollisionObject* co) const override {
+    const btMultiBodyLinkCollider* other = btMultiBodyLinkCollider::upcast(co);
+    if (other && other->m_multiBody == m_multiBody &&
+        (withinSkip(m_link, other->m_link) || withinSkip(other->m_link, m_link))) {
+      return false;
+    }
+    return btMultiBodyLinkCollider::checkCollideWithOverride(co);
+  }
+
+ private:
+  static constexpr int kSelfCollisionSkip = 2;
+  /// `ancestor` is at most kSelfCollisionSkip joints above `link` (-1: the base).
+  bool withinSkip(int link, int ancestor) const {
+    for (int up = 0; up < kSelfCollisionSkip && link >= 0; ++up) {
+      link = m_multiBody->getLink(link).m_parent;
+      if (link == ancestor) return true;
+    }
+    return false;
+  }
+};
+
 }  // namespace
 
 /// URDF links joined by fixed joints: one multibody link (or the base).
@@ -173,7 +204,7 @@ BaxterMultiBody::BaxterMultiBody(SimWorld& world, const RobotModel& robot, const
       }
     }
     const int link = static_cast<int>(gi) - 1;
-    auto collider = std::make_unique<btMultiBodyLinkCollider>(body_.get(), link);
+    auto collider = std::make_unique<RobotLinkCollider>(body_.get(), link);
     collider->setCollisionShape(compound.get());
     // Bullet multiplies the two bodies' frictions: the robot's 1 leaves each
     // object's own coefficient (gripper.json's pad friction) for the pair.
@@ -362,6 +393,13 @@ Isometry3 BaxterMultiBody::linkPose(const std::string& urdf_link) const {
 const btCollisionObject* BaxterMultiBody::finger(Arm arm, int side) const {
   const ArmIndices& a = arms_[static_cast<std::size_t>(arm)];
   return colliders_[static_cast<std::size_t>((side > 0 ? a.finger_pos_y : a.finger_neg_y) + 1)].get();
+}
+
+std::string BaxterMultiBody::linkName(const btCollisionObject* collider) const {
+  for (std::size_t i = 0; i < colliders_.size(); ++i) {
+    if (colliders_[i].get() == collider) return groups_[i]->head;
+  }
+  return "";
 }
 
 std::vector<const btCollisionObject*> BaxterMultiBody::colliders() const {

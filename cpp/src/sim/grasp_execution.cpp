@@ -38,7 +38,9 @@ Json toJson(const SimOutcome& o) {
           {"lost_in", o.lost_in.empty() ? Json(nullptr) : Json(o.lost_in)},
           {"approach_position_error", o.approach_position_error},
           {"approach_joint_error", o.approach_joint_error},
+          {"approach_contacts", o.approach_contacts},
           {"lift_ik_solved", o.lift_ik_solved},
+          {"via_ik_solved", o.via_ik_solved},
           {"others_moved", o.others_moved},
           {"target_mass", o.target_mass},
           {"target_hulls", o.target_hulls},
@@ -59,6 +61,27 @@ GraspSimulation::GraspSimulation(const SceneTruth& scene, const RobotModel& robo
 void GraspSimulation::step() {
   baxter_->applyGravityCompensation();
   world_->step();
+}
+
+std::vector<std::string> GraspSimulation::robotContacts(double max_distance) const {
+  auto name = [&](const btCollisionObject* c) {
+    if (std::string link = baxter_->linkName(c); !link.empty()) return link;
+    if (c == bodies_->table()) return std::string("table");
+    for (std::size_t i = 0; i < bodies_->objects().size(); ++i) {
+      if (c == bodies_->objects()[i].body) return i == scene_.target ? std::string("target") : "object " + std::to_string(i);
+    }
+    return std::string("?");
+  };
+  std::vector<std::string> out;
+  for (const auto& [a, b] : world_->touchingPairs(max_distance)) {
+    if (baxter_->linkName(a).empty() && baxter_->linkName(b).empty()) continue;  // not the robot's
+    std::string na = name(a), nb = name(b);
+    if (nb < na) std::swap(na, nb);
+    out.push_back(na + "|" + nb);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<void(const GraspSimulation&)>& on_frame,
@@ -112,12 +135,39 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
   std::vector<btVector3> others_start;
   for (const auto& o : bodies_->objects()) others_start.push_back(o.body->getCenterOfMassPosition());
 
-  std::vector<ArmMove> to_pregrasp, approach, hold_still;
+  // IK for a pose of `g`'s grasp frame raised by `height` along base z, seeded with `seed`; its best
+  // effort when not solved (noted in `solved`).
+  KinematicsWorkspace ws(robot_);
+  IkConfig ik;
+  ik.time_budget_ms = 1e4;  // restarts, not time, bound the solve: the outcome must reproduce
+  auto raised = [&](const ArmGrasp& g, const Isometry3& T_base, double height, const ArmJoints& seed, bool& solved) {
+    Isometry3 T = T_base;
+    T.translation().z() += height;
+    const IkResult r = solveIk(robot_, ws, g.arm, T, ik, &seed);
+    solved = solved && r.solved();
+    return r.q;
+  };
+
+  std::vector<ArmMove> to_via, to_pregrasp, approach, hold_still;
   for (const ArmGrasp& g : plan.grasps) {
-    to_pregrasp.push_back({robot_.neutral(g.arm), g.pregrasp});
+    ArmJoints start = robot_.neutral(g.arm);
+    if (cfg.via_height > 0) {
+      bool solved = true;
+      const ArmJoints via = raised(g, g.T_base_grasp * Isometry3(Eigen::Translation3d(0, 0, -gripper_.pregraspDistance())),
+                                   cfg.via_height, g.pregrasp, solved);
+      if (solved) {
+        to_via.push_back({start, via});
+        start = via;
+      } else {
+        to_via.push_back({start, start});  // no via pose: wait, then go straight to the pre-grasp
+      }
+      out.via_ik_solved = out.via_ik_solved && solved;
+    }
+    to_pregrasp.push_back({start, g.pregrasp});
     approach.push_back({g.pregrasp, g.grasp});
     hold_still.push_back({g.grasp, g.grasp});
   }
+  if (cfg.via_height > 0) phase("via", cfg.via_duration, to_via, openAt, false);
   phase("pregrasp", cfg.pregrasp_duration, to_pregrasp, openAt, false);
   phase("approach", cfg.approach_duration, approach, openAt, false);
   for (const ArmGrasp& g : plan.grasps) {
@@ -125,6 +175,7 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
     out.approach_position_error = std::max(out.approach_position_error, (at.translation() - g.T_base_grasp.translation()).norm());
     out.approach_joint_error = std::max(out.approach_joint_error, (baxter_->armJoints(g.arm) - g.grasp).cwiseAbs().maxCoeff());
   }
+  out.approach_contacts = robotContacts(cfg.contact_distance);
   // Close along a minimum-jerk ramp to fully closed: the object, not the
   // target, stops the fingers, which then squeeze with their force limit.
   phase("close", cfg.close_duration, hold_still,
@@ -136,19 +187,13 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
         false);
   if (!holding()) out.lost_in = "close";
 
-  // ---- lift: IK for the grasp frame raised along base z, seeded with the grasp joints
-  KinematicsWorkspace ws(robot_);
-  IkConfig ik;
-  ik.time_budget_ms = 1e4;  // restarts, not time, bound the solve: the outcome must reproduce
+  // ---- lift: the grasp frame raised along base z, seeded with the grasp joints
   std::vector<ArmMove> lift, held;
   out.lift_ik_solved = true;
   for (const ArmGrasp& g : plan.grasps) {
-    Isometry3 T_lifted = g.T_base_grasp;
-    T_lifted.translation().z() += cfg.lift_height;
-    const IkResult r = solveIk(robot_, ws, g.arm, T_lifted, ik, &g.grasp);
-    out.lift_ik_solved = out.lift_ik_solved && r.solved();
-    lift.push_back({g.grasp, r.q});
-    held.push_back({r.q, r.q});
+    const ArmJoints q = raised(g, g.T_base_grasp, cfg.lift_height, g.grasp, out.lift_ik_solved);
+    lift.push_back({g.grasp, q});
+    held.push_back({q, q});
   }
   phase("lift", cfg.lift_duration, lift, closed, true);
   phase("hold", cfg.hold_duration, held, closed, true);

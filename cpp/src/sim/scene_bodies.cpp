@@ -72,11 +72,13 @@ SceneBodies::SceneBodies(SimWorld& world, const SceneTruth& scene, double object
       compound->addChildShape(btTransform::getIdentity(), hull.get());
       shapes_.push_back(std::move(hull));
     }
-    const double mass = cfg.object_density * mp.volume;
-    const Eigen::Vector3d inertia = (cfg.object_density * eig.eigenvalues()).cwiseMax(1e-12);
+    // A support (the target's stand) is fixed to the table like furniture: mass 0 makes it static.
+    const bool fixed = o.role == "support";
+    const double mass = fixed ? 0.0 : cfg.object_density * mp.volume;
+    const Eigen::Vector3d inertia = fixed ? Eigen::Vector3d::Zero() : Eigen::Vector3d((cfg.object_density * eig.eigenvalues()).cwiseMax(1e-12));
     btRigidBody::btRigidBodyConstructionInfo info(toBt(mass), nullptr, compound.get(), toBt(inertia));
     info.m_startWorldTransform = toBt(T_world_com);
-    info.m_friction = toBt(object_friction);
+    info.m_friction = toBt(fixed ? cfg.table_object_friction / object_friction : object_friction);
     info.m_spinningFriction = toBt(cfg.object_spinning_friction);
     auto body = std::make_unique<btRigidBody>(info);
     // Sleeping would freeze a resting object at the start of a grasp.

@@ -50,4 +50,20 @@ int SimWorld::contactPoints(const btCollisionObject* a, const btCollisionObject*
   return n;
 }
 
+std::vector<std::pair<const btCollisionObject*, const btCollisionObject*>> SimWorld::touchingPairs(
+    double max_distance) const {
+  std::vector<std::pair<const btCollisionObject*, const btCollisionObject*>> out;
+  const int manifolds = dispatcher_->getNumManifolds();
+  for (int i = 0; i < manifolds; ++i) {
+    const btPersistentManifold* m = dispatcher_->getManifoldByIndexInternal(i);
+    for (int k = 0; k < m->getNumContacts(); ++k) {
+      if (m->getContactPoint(k).getDistance() <= max_distance) {
+        out.emplace_back(m->getBody0(), m->getBody1());
+        break;
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace unidiff

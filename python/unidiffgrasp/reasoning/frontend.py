@@ -104,7 +104,8 @@ def read_scene_folder(path: Path | str) -> SceneFolder:
         for o in gt["objects"]:
             if not isinstance(o, dict) or not isinstance(o.get("category"), str):
                 raise MessageError(src, "each object needs a string 'category'")
-            folder.objects.append(o["category"])
+            if o.get("role") != "support":  # the target's stand is furniture, not something to hand over
+                folder.objects.append(o["category"])
         if isinstance(gt.get("category"), str):
             folder.target = canonical_category(gt["category"]) or gt["category"]
         if isinstance(gt.get("task_parts"), list):

@@ -31,7 +31,7 @@ BACKGROUND_RGB = np.array([70, 72, 78], np.float64)
 class RenderMesh:
     """Everything in the scene as one mesh in the base frame, with per-face labels.
 
-    face_instance: (F,) uint16, 1 = table, 2 = target, 3.. = distractors (0 = none).
+    face_instance: (F,) uint16, 1 = table, 2 = target, 3.. = the stand and distractors (0 = none).
     face_part: (F,) int16, the part index within its object.
     face_colour: (F, 3) uint8 albedo; face_material: (F,) uint8 (plain / wood).
     """

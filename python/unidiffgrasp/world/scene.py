@@ -4,13 +4,21 @@ chooses and a random place within the arms' reach (a dual-arm target centred
 between the arms), 0-3 distractors that do not overlap it, and the rig's
 camera perturbed a little per scene.
 
+A flat dual-arm target (a category with ``on_stand``: keyboard, laptop) rests
+on a stand instead of the table: a box (role "support") centred under it,
+shorter than the object along its long axis so that both ends overhang by at
+least ``SceneConfig.stand_min_overhang`` and each arm can pinch one end, a
+finger above and one below.
+
 Frames: everything is placed in the robot base frame; an object's pose is
 ``T_base_object`` (its frame: z up, standing on z = 0). The camera pose is
 ``T_base_camera`` (optical frame).
 
 Randomness: one seed; independent streams for the target's shape, the
 camera, the distractors' shapes, the layout and the sensor noise, so that
-changing one (e.g. the noise) leaves the others as they were.
+changing one (e.g. the noise) leaves the others as they were. The stand's
+size comes first from the layout stream, and only for categories on a stand:
+the other categories draw exactly what they drew before there were stands.
 """
 
 from __future__ import annotations
@@ -21,7 +29,7 @@ import numpy as np
 import trimesh
 
 from ..messages import Camera, Rig
-from .mesh import PartMesh, rot_z, translation
+from .mesh import PartMesh, combine, rot_z, translation
 from .noise import DepthNoise
 from .objects import ObjectInstance, get_category, make_distractor
 from .render import MATERIAL_PLAIN, MATERIAL_WOOD, Render, RenderMesh, render
@@ -29,6 +37,8 @@ from .render import MATERIAL_PLAIN, MATERIAL_WOOD, Render, RenderMesh, render
 TABLE_INSTANCE = 1
 TARGET_INSTANCE = 2
 TABLE_COLOUR = [176, 132, 88]
+STAND_COLOUR = [64, 104, 170]  # a plain blue, unlike the wooden table and the grey/beige objects
+STAND_CATEGORY = "stand"
 
 STREAM_OBJECT, STREAM_CAMERA, STREAM_DISTRACTORS, STREAM_LAYOUT, STREAM_NOISE = 1, 2, 3, 4, 5
 
@@ -58,6 +68,14 @@ class SceneConfig:
     min_part_pixels: int = 300  # at full resolution
     layout_attempts: int = 40
     shadows: bool = True
+    # The stand of a flat dual-arm target, as fractions of the target's footprint along its long axis
+    # (length) and across it (depth), and its height (m).
+    stand_length_fraction: tuple[float, float] = (0.45, 0.65)
+    stand_depth_fraction: tuple[float, float] = (0.70, 0.90)
+    stand_height: tuple[float, float] = (0.05, 0.08)
+    # Least overhang (m) of each end past the stand: a finger (about 0.02 wide, 0.045 long) fits under it
+    # without touching the stand. It caps the length fraction where the object is short.
+    stand_min_overhang: float = 0.06
 
 
 @dataclass
@@ -76,7 +94,7 @@ class Table:
 @dataclass
 class PlacedObject:
     instance_id: int
-    role: str  # "target" | "distractor"
+    role: str  # "target" | "support" (the target's stand) | "distractor"
     instance: ObjectInstance
     T_base_object: np.ndarray
 
@@ -101,6 +119,15 @@ class Scene:
     @property
     def target(self) -> PlacedObject:
         return self.objects[0]
+
+    @property
+    def support(self) -> PlacedObject | None:
+        """The target's stand, if it has one."""
+        return next((o for o in self.objects if o.role == "support"), None)
+
+    @property
+    def distractors(self) -> list[PlacedObject]:
+        return [o for o in self.objects if o.role == "distractor"]
 
     def render_mesh(self, only_target: bool = False) -> RenderMesh:
         table = self.table.mesh()
@@ -162,6 +189,50 @@ def _on_table(table: Table, xy: np.ndarray, radius: float) -> bool:
     return bool(np.all(xy >= lo) and np.all(xy <= hi))
 
 
+def _support_footprint(shape: PartMesh, band: float = 0.005) -> tuple[np.ndarray, np.ndarray]:
+    """Bounds (lo, hi), object frame xy, of the vertices within ``band`` of the lowest: what the object
+    rests on (a laptop's base without its open lid)."""
+    v = shape.mesh.vertices
+    low = v[v[:, 2] <= v[:, 2].min() + band, :2]
+    return low.min(axis=0), low.max(axis=0)
+
+
+def make_stand(target: PartMesh, rng: np.random.Generator, cfg: SceneConfig) -> tuple[ObjectInstance, np.ndarray]:
+    """A stand for a flat target: a box under the middle of its support footprint, aligned with the
+    object's axes, ``cfg.stand_length_fraction`` of its length along its long axis (at most what leaves
+    ``cfg.stand_min_overhang`` at each end), ``cfg.stand_depth_fraction`` of its depth across it, and
+    ``cfg.stand_height`` tall; three draws from ``rng``.
+
+    Returns the stand (its frame: z up, standing on z = 0, footprint centred on the origin) and the
+    centre (m) of the target's footprint in the target's frame, where the stand's origin goes.
+    """
+    lo, hi = _support_footprint(target)
+    size, centre = hi - lo, (lo + hi) / 2
+    long_axis = int(np.argmax(size))
+    length, depth = float(size[long_axis]), float(size[1 - long_axis])
+    f_lo, f_hi = cfg.stand_length_fraction
+    f_hi = min(f_hi, 1.0 - 2.0 * cfg.stand_min_overhang / length)
+    if f_hi < f_lo:
+        raise ValueError(f"an object {length:.3f} m long is too short for a stand that leaves both ends overhanging")
+    f_len = float(rng.uniform(f_lo, f_hi))
+    f_depth = float(rng.uniform(*cfg.stand_depth_fraction))
+    height = float(rng.uniform(*cfg.stand_height))
+    ext = [0.0, 0.0, height]
+    ext[long_axis], ext[1 - long_axis] = f_len * length, f_depth * depth
+    box = trimesh.creation.box(extents=ext)
+    box.apply_translation([0.0, 0.0, height / 2])
+    params = {
+        "kind": "box",
+        "extents": [float(e) for e in ext],
+        "long_axis": "xy"[long_axis],
+        "length_fraction": f_len,
+        "depth_fraction": f_depth,
+        "overhang": float((length - ext[long_axis]) / 2),
+        "colour": list(STAND_COLOUR),
+    }
+    return ObjectInstance(STAND_CATEGORY, combine([("body", box)], colours=[STAND_COLOUR]), params), centre
+
+
 def _part_visibility(scene: Scene, camera_small: Camera, scale: float) -> dict[str, float]:
     """For each task part: share of its pixels (target alone) still seen in the full scene."""
     alone = render(scene.render_mesh(only_target=True), camera_small, shadows=False)
@@ -190,6 +261,12 @@ def generate_scene(category: str, seed: int, rig: Rig, config: SceneConfig | Non
     check_scale = 0.25
     cam_small = scaled_camera(camera, check_scale)
 
+    # A flat dual-arm target rests on a stand; only then are draws spent on it, so that every other
+    # category's scenes stay what they were.
+    stand, stand_centre = make_stand(target.shape, rng, cfg) if cat.on_stand else (None, np.zeros(2))
+    lift = stand.params["extents"][2] if stand is not None else 0.0
+    first_distractor = TARGET_INSTANCE + (2 if stand is not None else 1)
+
     best: Scene | None = None
     best_score = -1.0
     r_target = target.shape.footprint_radius()
@@ -201,13 +278,18 @@ def generate_scene(category: str, seed: int, rig: Rig, config: SceneConfig | Non
         while abs(xy[1]) > y_max:
             xy[1] = rng.uniform(-cfg.target_y_max, cfg.target_y_max)
         yaw = cat.sample_yaw(rng, _view_azimuth(camera, xy))
-        T = translation(xy[0], xy[1], table.top_z) @ rot_z(yaw)
+        T = translation(xy[0], xy[1], table.top_z + lift) @ rot_z(yaw)
         placed = [PlacedObject(TARGET_INSTANCE, "target", target, T)]
-        parts_base = [T[:3, :3] @ c + T[:3, 3] for c in part_centres]
+        parts_base = [T[:3, :3] @ c + T[:3, 3] for c in part_centres]  # raised with the target
         reachable = all(
             cfg.reach_x[0] <= c[0] <= cfg.reach_x[1] and abs(c[1]) <= cfg.reach_y_max for c in parts_base
         ) and _on_table(table, xy, r_target)
         circles = [(xy, r_target)]
+        if stand is not None:
+            T_stand = translation(xy[0], xy[1], table.top_z) @ rot_z(yaw) @ translation(*stand_centre, 0.0)
+            placed.append(PlacedObject(TARGET_INSTANCE + 1, "support", stand, T_stand))
+            # Inside the target's circle as drawn, but kept explicitly: distractors stay off its footprint.
+            circles.append((T_stand[:2, 3].copy(), stand.shape.footprint_radius()))
         for i, d in enumerate(distractors):
             r = d.shape.footprint_radius()
             for _ in range(200):
@@ -223,7 +305,7 @@ def generate_scene(category: str, seed: int, rig: Rig, config: SceneConfig | Non
                 ):
                     placed.append(
                         PlacedObject(
-                            TARGET_INSTANCE + 1 + i,
+                            first_distractor + i,
                             "distractor",
                             d,
                             translation(dxy[0], dxy[1], table.top_z) @ rot_z(dyaw),
@@ -259,11 +341,14 @@ def render_scene(scene: Scene, config: SceneConfig | None = None) -> tuple[Rende
 
 
 __all__ = [
+    "STAND_CATEGORY",
+    "STAND_COLOUR",
     "PlacedObject",
     "Scene",
     "SceneConfig",
     "Table",
     "generate_scene",
+    "make_stand",
     "perturb_camera",
     "render_scene",
     "scaled_camera",

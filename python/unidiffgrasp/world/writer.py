@@ -8,10 +8,13 @@ DIR/
   part_mask_left.png     dual with two parts only: the part on the robot's left (+y of base)
   part_mask_right.png    dual with two parts only: the part on the robot's right
   task.json              unidiffgrasp.task v1, paths relative to DIR
-  gt/gt.json             unidiffgrasp.scene_gt v1: poses, category, parts, table, camera
-  gt/object_KK.ply       each object's mesh in the base frame
+  gt/gt.json             unidiffgrasp.scene_gt v1: poses, category, parts, table, camera; objects in
+                         order: the target (role "target"), its stand if it has one (role "support",
+                         category "stand"), then the distractors (role "distractor")
+  gt/object_KK.ply       each object's mesh in the base frame (the stand's too: a body in the simulator)
   gt/object_KK_parts.npy per-face part index (int32) into its part_names
-  gt/instance_id.png     8-bit instance id per pixel (0 none, 1 table, 2 target, 3.. distractors)
+  gt/instance_id.png     8-bit instance id per pixel (0 none, 1 table, 2 target, then the stand (3) if
+                         any, then the distractors)
   gt/part_id.png         8-bit target part per pixel (0 = not the target, k + 1 = part k)
 """
 

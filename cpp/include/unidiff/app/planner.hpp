@@ -5,6 +5,7 @@
 // loaded models so that a channel server loads them once.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "unidiff/collision/gripper_collision_model.hpp"
@@ -46,14 +47,17 @@ class GraspPlanner {
 
   /// The samples of one target region (part-guided, or unconstrained for the
   /// baselines) in the base frame, and the candidates: those the method keeps
-  /// whose pads squeeze some of the observed `object` (squeezes()).
+  /// whose pads squeeze some of the observed `object` (squeezes()). With a
+  /// `table` that the object stands on, sampling keeps the grippers above it
+  /// (SupportPlaneGuard, cfg.diffusion.support).
   struct Sampled {
     std::vector<SampledGrasp> all;
     std::vector<Candidate> candidates;
     long on_part = 0;
   };
   Sampled sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object, const Cloud& target,
-                 const Normalisation& norm, const PlannerConfig& cfg, std::uint64_t seed) const;
+                 const std::optional<Plane>& table, const Normalisation& norm, const PlannerConfig& cfg,
+                 std::uint64_t seed) const;
   GraspResult graspResult(const Candidate& c, const ArmSolution& sol, const Camera& camera,
                           const std::vector<Eigen::Vector3d>& object, int part) const;
   /// Dual-arm tasks: part-guided diffusion on each region (the grounded ones,

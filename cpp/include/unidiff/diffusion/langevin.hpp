@@ -5,12 +5,15 @@
 // update phi = -(c/2) dE/dphi + sqrt(c) * noise * z is applied as
 // t <- t + dt, R <- exp(dw) R. Unconstrained: the energy on P. Part-guided:
 // each sample follows the gradient of the larger of E(H,k,P) and E(H,k,Pt).
+// With a support plane, every step also follows the gradient of a barrier
+// that keeps the gripper above it (support_plane.hpp).
 // Batched over all samples at once (the energy splits them over the cores);
 // the random draws are serial, so a seed gives the same samples on any
 // thread count.
 #include <cstdint>
 #include <vector>
 
+#include "unidiff/diffusion/support_plane.hpp"
 #include "unidiff/energy/grasp_energy.hpp"
 
 namespace unidiff {
@@ -32,6 +35,7 @@ struct LangevinConfig {
   float init_spread = 0.3f;   ///< std of the initial grasp-centre offset from a cloud point (normalised units)
   float max_translation = 0.3f;  ///< clip of one translation step (normalised units)
   float max_rotation = 0.5f;     ///< clip of one rotation step (rad)
+  SupportPlaneConfig support;    ///< the barrier above the plane the object rests on, where one is known
 };
 
 struct LangevinSamples {
@@ -41,8 +45,11 @@ struct LangevinSamples {
   long evaluations = 0;                ///< energy+gradient evaluations of single poses
 };
 
-/// Samples cfg.samples grasps. `part` null: unconstrained on `object`; else part-guided.
+/// Samples cfg.samples grasps. `part` null: unconstrained on `object`; else
+/// part-guided. `support`: the barrier to add (null: none; cfg.support is
+/// for whoever builds it).
 LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& object, const EnergyCloud* part,
-                               const LangevinConfig& cfg, std::uint64_t seed);
+                               const LangevinConfig& cfg, std::uint64_t seed,
+                               const SupportPlaneGuard* support = nullptr);
 
 }  // namespace unidiff

@@ -10,6 +10,7 @@
 
 #include "unidiff/common/stage_timer.hpp"
 #include "unidiff/grounding/grounding_config.hpp"
+#include "unidiff/grounding/object_recovery.hpp"
 #include "unidiff/grounding/regions.hpp"
 #include "unidiff/io/camera.hpp"
 #include "unidiff/io/scene_cloud.hpp"
@@ -37,6 +38,7 @@ struct GroundedScene {
   Cloud scene;                ///< every valid point, voxel-filtered, table included (base frame)
   std::optional<Regions> regions;  ///< dual-arm target regions
   bool object_from_mask = false;   ///< false: recovered by plane removal + clustering
+  std::optional<Plane> table;      ///< the table plane of the scene cloud (RANSAC, base frame); none found: nullopt
   std::map<std::string, long long> counts;  ///< pixels and points after each step
   StageTimer timing;
 };

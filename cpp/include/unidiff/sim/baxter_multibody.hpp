@@ -8,7 +8,9 @@
 //     its force limited to the URDF effort (arms) or gripper.json's
 //     finger_effort (fingers), and
 //   - feed-forward gravity compensation (applyGravityCompensation()).
-// Links collide with each other except with their parent link.
+// Links collide with each other except with the links at most two joints
+// above or below them (parent and grandparent): the URDF's primitives are
+// coarser than the real links and overlap there within the joint limits.
 #include <array>
 #include <filesystem>
 #include <map>
@@ -66,6 +68,9 @@ class BaxterMultiBody {
   /// The collision object of the finger on `side` (+1: the +y finger of the
   /// grasp frame, -1: the -y finger), pad included.
   const btCollisionObject* finger(Arm arm, int side) const;
+  /// The URDF link that heads the multibody link of `collider` (fixed links merged into it), or "" when
+  /// `collider` is not the robot's.
+  std::string linkName(const btCollisionObject* collider) const;
   /// Every collision object of the robot (base first), for contact queries and drawing.
   std::vector<const btCollisionObject*> colliders() const;
 

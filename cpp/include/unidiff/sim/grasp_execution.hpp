@@ -49,7 +49,11 @@ struct SimOutcome {
   /// was blocked (by the table, an object, itself).
   double approach_position_error = 0;
   double approach_joint_error = 0;
+  /// What the robot touches at the end of the approach, one "a|b" per touching pair (URDF link names,
+  /// "table", "target", "object <i>" for others), sorted: what blocked an arm that stopped short.
+  std::vector<std::string> approach_contacts;
   bool lift_ik_solved = false;     ///< the lifted pose was solved (else its best effort was used)
+  bool via_ik_solved = true;       ///< the via pose above the pre-grasp was solved (else the arm went straight)
   /// Largest displacement of another object's centre of mass (m): what the
   /// arms knocked on the way (the planner checks the gripper at the grasp
   /// pose only, not the arm's links or the approach).
@@ -81,6 +85,8 @@ class GraspSimulation {
 
  private:
   void step();
+  /// SimOutcome::approach_contacts of the current state.
+  std::vector<std::string> robotContacts(double max_distance) const;
 
   const SceneTruth& scene_;
   RobotModel robot_;

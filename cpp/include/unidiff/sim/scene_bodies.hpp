@@ -1,8 +1,9 @@
 #pragma once
 // The scene of a SceneTruth in the Bullet world: the table as a static box,
-// every object as a dynamic rigid body whose shape is the compound of its
-// mesh's convex pieces (HACD), with mass = density x enclosed volume and the
-// inertia of the solid mesh.
+// every object as a rigid body whose shape is the compound of its mesh's
+// convex pieces (HACD): dynamic with mass = density x enclosed volume and the
+// inertia of the solid mesh, except a "support" (a stand the target rests
+// on), which is static and has the table's friction.
 #include <memory>
 #include <vector>
 

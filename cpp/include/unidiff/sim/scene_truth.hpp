@@ -21,7 +21,7 @@ struct TableTruth {
 };
 
 struct ObjectTruth {
-  std::string role;         ///< "target" | "distractor"
+  std::string role;         ///< "target" | "distractor" | "support" (a stand the target rests on; static)
   std::string category;     ///< e.g. "mug" (may be empty)
   std::filesystem::path mesh_file;
   LabelledMesh mesh;        ///< vertices in the base frame (m)

@@ -84,14 +84,22 @@ struct SimConfig {
   /// the pad normal (a mug held by its handle hangs on that torque), which
   /// Bullet's few contact points do not. Calibrated on the test's box mug
   /// (0.27 kg, centre of mass 7 cm from the handle): 0.01 lets it swing out
-  /// of the pads during the lift, 0.02 holds it (0.14 m of 0.15 m lift).
-  double object_spinning_friction = 0.02;
+  /// of the pads during the lift; 0.02 held it only while the arm links
+  /// collided with their grandparents (the solver's contact order changed
+  /// with that, and it swung to 5 cm); 0.03 holds it (0.148 m of 0.15 m).
+  double object_spinning_friction = 0.05;
 
   // ---- execution phases (s of simulated time) ------------------------------------------
   /// Robot at neutral, objects settling on the table.
   double settle_duration = 0.3;
-  /// Neutral -> pre-grasp joints (minimum-jerk in joint space).
-  double pregrasp_duration = 2.0;
+  /// Neutral -> the via pose (minimum-jerk in joint space): the pre-grasp
+  /// pose raised by via_height along base +z, so that the arm comes down onto
+  /// the pre-grasp from above instead of sweeping its gripper across the
+  /// table and through the objects on its way from neutral.
+  double via_duration = 1.5;
+  double via_height = 0.15;  ///< m; 0 goes from neutral straight to the pre-grasp
+  /// Via pose (or neutral) -> pre-grasp joints.
+  double pregrasp_duration = 1.0;
   /// Pre-grasp -> grasp joints (the approach along the grasp frame's +z).
   double approach_duration = 1.0;
   /// Fingers from open_width to closed; the motors then keep squeezing.

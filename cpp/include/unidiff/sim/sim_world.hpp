@@ -3,6 +3,8 @@
 // multibody dynamics world stepped at a fixed time step on the calling thread
 // (no threads, no wall clock), so that one input always gives one outcome.
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include <BulletCollision/CollisionDispatch/btCollisionObject.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
@@ -35,6 +37,8 @@ class SimWorld {
   /// Contact points between `a` and `b` found by the last step whose
   /// separation is at most `max_distance` (m; negative = penetrating).
   int contactPoints(const btCollisionObject* a, const btCollisionObject* b, double max_distance) const;
+  /// Every pair of collision objects with a contact point within `max_distance` (m) after the last step.
+  std::vector<std::pair<const btCollisionObject*, const btCollisionObject*>> touchingPairs(double max_distance) const;
 
  private:
   SimConfig cfg_;

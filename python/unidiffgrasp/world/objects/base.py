@@ -36,6 +36,11 @@ class Category:
     sample_yaw: yaw (rad, about base z) of the object given the azimuth (rad)
         of the camera's line of sight to it in the base xy plane; lets a
         category keep its functional parts in view (a mug's handle side-on).
+    on_stand: whether a scene puts the object on a stand (a box narrower than
+        it, centred under it), so that both ends of its long side overhang
+        and each arm can pinch one end, a finger above and one below: the
+        flat dual-arm objects (keyboard, laptop), whose edges lie too close
+        to the table top for a finger to pass under them.
     """
 
     name: str
@@ -44,6 +49,7 @@ class Category:
     instruction: str
     make: Callable[[np.random.Generator], ObjectInstance]
     sample_yaw: Callable[[np.random.Generator, float], float]
+    on_stand: bool = False
 
 
 def uniform_yaw(rng: np.random.Generator, view_azimuth: float) -> float:

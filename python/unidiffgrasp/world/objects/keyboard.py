@@ -152,4 +152,5 @@ CATEGORY = Category(
     instruction="Lift the keyboard with both hands.",
     make=make,
     sample_yaw=facing_robot_yaw(10.0),
+    on_stand=True,  # scenes raise it on a stand: its ends overhang for the arms
 )

@@ -125,4 +125,5 @@ CATEGORY = Category(
     instruction="Carry the laptop with both hands, holding its base.",
     make=make,
     sample_yaw=facing_robot_yaw(10.0),
+    on_stand=True,  # scenes raise it on a stand: its ends overhang for the arms
 )
