@@ -88,6 +88,7 @@ target_compile_options(unidiff_test_support PRIVATE ${UNIDIFF_WARNINGS})
 target_compile_definitions(unidiff_test_support PUBLIC
   UNIDIFF_GRASP_EXE="$<TARGET_FILE:unidiff_grasp>"
   UNIDIFF_SIM_EXE="$<TARGET_FILE:unidiff_sim>"
+  UNIDIFF_BENCH_EXE="$<TARGET_FILE:unidiff_bench>"
   UNIDIFF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
   UNIDIFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
@@ -97,6 +98,6 @@ foreach(test_src ${UNIDIFF_TESTS})
   add_executable(${test_name} ${test_src})
   target_link_libraries(${test_name} PRIVATE unidiff_test_support GTest::gtest_main)
   target_compile_options(${test_name} PRIVATE ${UNIDIFF_WARNINGS})
-  add_dependencies(${test_name} unidiff_grasp unidiff_sim)
+  add_dependencies(${test_name} unidiff_grasp unidiff_sim unidiff_bench)
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
 endforeach()

@@ -7,6 +7,7 @@
 #include "unidiff/bench/energy_benchmark.hpp"
 #include "unidiff/bench/grounding_benchmark.hpp"
 #include "unidiff/bench/ik_benchmark.hpp"
+#include "unidiff/bench/table_benchmark.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"UniDiffGrasp benchmarks: speed and quality figures printed beside the paper's", "unidiff_bench"};
@@ -49,7 +50,22 @@ int main(int argc, char** argv) {
   sample->add_option("--refine-step", so.langevin.refine_step, "refinement step size factor")->capture_default_str();
   sample->add_option("--seed", so.seed, "seed")->capture_default_str();
 
+  // The table benchmarks take the Python benchmark's own flags (see their --help).
+  std::vector<std::string> table_args;
+  auto* table1 = app.add_subcommand("table1", "the paper's Table 1 analogue: 7 single-arm categories x 3 methods, "
+                                              "executed in unidiff_sim (python -m unidiffgrasp.bench.single_arm)");
+  auto* table2 = app.add_subcommand("table2", "the paper's Table 2 analogue: 4 dual-arm categories x 2 methods, "
+                                              "executed in unidiff_sim (python -m unidiffgrasp.bench.dual_arm)");
+  for (auto* t : {table1, table2}) {
+    t->allow_extras();
+    t->prefix_command();
+    t->set_help_flag();  // --help goes to the Python benchmark
+  }
+
   return unidiff::runCliProgram("unidiff_bench", app, argc, argv, [&] {
+    if (table1->parsed() || table2->parsed()) {
+      return unidiff::runTableBenchmark(table1->parsed() ? 1 : 2, (table1->parsed() ? table1 : table2)->remaining(), argv[0]);
+    }
     if (ik->parsed()) return unidiff::runIkBenchmark(ik_n, ik_seed, std::cout);
     if (energy->parsed()) return unidiff::runEnergyBenchmark(eb, std::cout);
     if (sample->parsed()) return unidiff::runSampleTool(so, std::cout);

@@ -3,6 +3,7 @@
 // and what is wrong, and no output file.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -296,4 +297,17 @@ TEST_F(Cli, WatchChannelPlansEachTaskAndReportsBadOnesWithoutStopping) {
   EXPECT_NE(r.err.find("b.json"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(channel / "tasks" / "done" / "a.json"));
   EXPECT_FALSE(std::filesystem::exists(channel / "tasks" / "a.json"));
+}
+
+TEST(BenchCli, TableBenchmarksHandOverToThePythonBenchmarkAndSayWhenItIsMissing) {
+  const RunResult help = runProgram(UNIDIFF_BENCH_EXE, {"table1", "--help"});
+  if (help.exit_code == 0) {  // the set-up's .venv is there: its benchmark answers
+    EXPECT_NE(help.out.find("--trials"), std::string::npos) << help.out;
+  }
+  ::setenv("UNIDIFF_PYTHON", "/no/such/python", 1);
+  const RunResult r = runProgram(UNIDIFF_BENCH_EXE, {"table2", "--trials", "1"});
+  ::unsetenv("UNIDIFF_PYTHON");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("/no/such/python"), std::string::npos) << r.err;
 }
