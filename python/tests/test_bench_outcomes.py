@@ -1,0 +1,38 @@
+"""The outcome tally of kept benchmark trials sorts each trial into one cause."""
+import json
+
+from unidiffgrasp.bench.outcomes import outcome, tally
+
+
+def _sim(**kw):
+    base = {"success": False, "approach_position_error": 0.0, "lost_in": None, "approach_contacts": []}
+    return {**base, **kw}
+
+
+def test_each_trial_gets_the_first_cause_that_applies():
+    ok = {"status": "ok"}
+    assert outcome({"status": "no_grasp"}, None) == "no grasp"
+    assert outcome(ok, _sim(success=True, approach_position_error=0.05)) == "lifted and held"
+    assert outcome(ok, _sim(approach_position_error=0.02, lost_in="close")) == "arm stopped short"
+    assert outcome(ok, _sim(approach_position_error=0.005, lost_in="close")) == "closed on nothing"
+    assert outcome(ok, _sim(lost_in="lift")) == "slipped"
+    assert outcome(ok, _sim()) == "slipped"  # held on but did not rise 10 cm
+
+
+def test_tally_reads_a_keep_folder_per_method_and_names_what_stopped_the_arms(tmp_path):
+    def trial(scene, method, result, sim):
+        d = tmp_path / scene
+        d.mkdir(exist_ok=True)
+        (d / f"result_{method}.json").write_text(json.dumps(result))
+        if sim is not None:
+            (d / f"result_{method}_sim.json").write_text(json.dumps(sim))
+
+    trial("mug_000", "part-guided", {"status": "ok"}, _sim(success=True))
+    trial("mug_001", "part-guided", {"status": "ok"},
+          _sim(approach_position_error=0.2, approach_contacts=["left_wrist|table", "left_gripper_l_finger|target"]))
+    trial("mug_001", "filter", {"status": "no_grasp"}, None)
+    counts, blockers = tally(tmp_path)
+    assert counts["part-guided"] == {"lifted and held": 1, "arm stopped short": 1}
+    assert counts["filter"] == {"no grasp": 1}
+    assert blockers["part-guided"] == {"left_wrist|table": 1}
+    assert tally(tmp_path, ["filter"])[0].keys() == {"filter"}

@@ -1,0 +1,82 @@
+"""Why simulated grasps fail: a tally of the outcomes kept by a benchmark run.
+
+Reads the folder written by ``--keep`` of the Table 1 / Table 2 benchmarks
+(one sub-folder per scene with ``result_<method>.json`` and
+``result_<method>_sim.json``) and sorts every trial of each method into one
+outcome, in this order:
+
+* no grasp: the planner found none (``status`` not ok);
+* lifted and held: the simulator's success;
+* arm stopped short: the grasp frame ended the approach more than 1 cm
+  from the plan, with what the robot touched there (``approach_contacts``);
+* closed on nothing: no finger touched the object after the close;
+* slipped: the object left a finger during the lift or the hold, or did
+  not rise far enough.
+
+    python -m unidiffgrasp.bench.outcomes KEEP_DIR [--methods part-guided,filter]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections import Counter, defaultdict
+from pathlib import Path
+
+SHORT_M = 0.01  # approach error that counts as an arm stopped short
+OUTCOMES = ("no grasp", "lifted and held", "arm stopped short", "closed on nothing", "slipped")
+
+
+def outcome(result: dict, sim: dict | None) -> str:
+    if result.get("status") != "ok" or sim is None:
+        return "no grasp"
+    if sim["success"]:
+        return "lifted and held"
+    if sim["approach_position_error"] > SHORT_M:
+        return "arm stopped short"
+    if sim.get("lost_in") == "close":
+        return "closed on nothing"
+    return "slipped"
+
+
+def tally(keep: Path, methods: list[str] | None = None) -> tuple[dict[str, Counter], dict[str, Counter]]:
+    """Per method: outcome counts, and what stopped the arms that stopped short (robot-contact pairs)."""
+    counts: dict[str, Counter] = defaultdict(Counter)
+    blockers: dict[str, Counter] = defaultdict(Counter)
+    for result_file in sorted(keep.glob("*/result_*.json")):
+        if result_file.stem.endswith("_sim"):
+            continue
+        method = result_file.stem[len("result_"):]
+        if methods and method not in methods:
+            continue
+        sim_file = result_file.with_name(result_file.stem + "_sim.json")
+        sim = json.loads(sim_file.read_text()) if sim_file.exists() else None
+        o = outcome(json.loads(result_file.read_text()), sim)
+        counts[method][o] += 1
+        if o == "arm stopped short":
+            touched = [c for c in sim.get("approach_contacts", []) if "target" not in c] or ["the target only"]
+            blockers[method].update(touched)
+    return counts, blockers
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("keep", type=Path, help="a benchmark's --keep folder")
+    ap.add_argument("--methods", default=None, help="comma-separated methods (default: all found)")
+    args = ap.parse_args(argv)
+    counts, blockers = tally(args.keep, args.methods.split(",") if args.methods else None)
+    if not counts:
+        print(f"{args.keep}: no kept results", file=sys.stderr)
+        return 1
+    print(f"{'outcome':<20}" + "".join(f"{m:>16}" for m in counts))
+    for o in OUTCOMES:
+        print(f"{o:<20}" + "".join(f"{counts[m][o]:>16}" for m in counts))
+    print(f"{'trials':<20}" + "".join(f"{sum(counts[m].values()):>16}" for m in counts))
+    for m, b in blockers.items():
+        print(f"{m}: arms stopped short touched " + ", ".join(f"{k} ({v})" for k, v in b.most_common()))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
