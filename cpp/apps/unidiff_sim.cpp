@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -62,6 +63,11 @@ int main(int argc, char** argv) {
       }
       std::printf("  at the grasp: %.1f mm from the planned pose, joints within %.3f rad\n",
                   1e3 * o.approach_position_error, o.approach_joint_error);
+      if (!o.approach_contacts.empty()) {
+        std::string touching;
+        for (const std::string& c : o.approach_contacts) touching += (touching.empty() ? "" : ", ") + c;
+        std::printf("  touching after the approach: %s\n", touching.c_str());
+      }
       std::printf("  other objects moved by up to %.3f m\n", o.others_moved);
       std::printf("  target %.3f kg, %zu convex hulls; %.2f s simulated in %ld steps, %.2f s wall (%.2f s with set-up)\n",
                   o.target_mass, o.target_hulls, o.sim_seconds, o.steps, o.wall_seconds,
