@@ -95,19 +95,19 @@ def mine_object(args: tuple[str, str, int, int, int]) -> tuple[str, int, int]:
 def mine(data: list[Path], weights: Path, samples: int, views: int, jobs: int, log, max_objects: int | None = None
          ) -> dict:
     folders = [f for d in data for f in object_folders(d)]
-    todo = [f for f in folders if not (f / "mined.json").exists()][:max_objects]
-    log(f"mining {len(todo)} of {len(folders)} objects ({samples} samples x {views} views, {jobs} jobs)")
+    pending = [f for f in folders if not (f / "mined.json").exists()][:max_objects]
+    log(f"mining {len(pending)} of {len(folders)} objects ({samples} samples x {views} views, {jobs} jobs)")
     t0 = time.monotonic()
     n = pos = 0
     with Pool(jobs) as pool:
         for i, (_, m, p) in enumerate(pool.imap_unordered(
-                mine_object, [(str(f), str(weights), samples, views, 7919 * k) for k, f in enumerate(todo)])):
+                mine_object, [(str(f), str(weights), samples, views, 7919 * k) for k, f in enumerate(pending)])):
             n, pos = n + m, pos + p
-            if (i + 1) % 20 == 0 or i + 1 == len(todo):
+            if (i + 1) % 20 == 0 or i + 1 == len(pending):
                 el = time.monotonic() - t0
-                log(f"{i + 1}/{len(todo)} objects, {n} samples, {pos / max(1, n):.2f} positive "
-                    f"({el:.0f} s, eta {el / (i + 1) * (len(todo) - i - 1):.0f} s)")
-    return {"objects": len(todo), "samples": n, "positives": pos, "seconds": time.monotonic() - t0}
+                log(f"{i + 1}/{len(pending)} objects, {n} samples, {pos / max(1, n):.2f} positive "
+                    f"({el:.0f} s, eta {el / (i + 1) * (len(pending) - i - 1):.0f} s)")
+    return {"objects": len(pending), "samples": n, "positives": pos, "seconds": time.monotonic() - t0}
 
 
 def main(argv: list[str] | None = None) -> int:
