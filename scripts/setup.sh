@@ -32,11 +32,6 @@ if ! .venv/bin/python -c "import unidiffgrasp" 2>/dev/null || [ python/pyproject
   touch .venv/.installed
 fi
 
-if [ ! -f demo/mug/scene.ply ] || [ ! -f demo/pot/scene.ply ]; then
-  echo "setup: rendering the demo scenes (demo/mug, demo/pot)"
-  UNIDIFFGRASP=.venv/bin/unidiffgrasp bash demo/make_demos.sh >/dev/null
-fi
-
 BUILD_DIR=${BUILD_DIR:-build}
 echo "setup: building in $BUILD_DIR"
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-} >/dev/null

@@ -55,8 +55,11 @@ int main(int argc, char** argv) {
     const SimOutcome o = sim.execute(plan, on_frame);
     if (!out_file.empty()) writeJsonFileAtomic(out_file, toJson(o));
     if (!quiet) {
-      std::printf("%s: target lifted %.3f m, %s\n", o.success ? "success" : "failure", o.lift_height,
-                  o.lost_in.empty() ? "held to the end" : ("lost in " + o.lost_in).c_str());
+      // lost_in names the first phase in which a finger lost touch, for a moment or for good.
+      const std::string held = o.lost_in.empty() ? "both fingers touching throughout"
+                               : o.success       ? "a finger lost touch for a moment in the " + o.lost_in
+                                                 : "lost in the " + o.lost_in;
+      std::printf("%s: target lifted %.3f m, %s\n", o.success ? "success" : "failure", o.lift_height, held.c_str());
       for (const FingerContacts& c : o.contacts) {
         std::printf("  %s gripper: %d / %d contact points on the +y / -y finger, pads %.1f mm apart\n", armName(c.arm),
                     c.pos_y, c.neg_y, 1e3 * c.width);

@@ -54,6 +54,16 @@ def test_task_inside_the_scene_folder_uses_relative_paths(mug_scene, tmp_path, c
     assert (task.scene, task.object_mask, task.part_masks) == ("scene.ply", "object_mask.png", ["part_mask.png"])
 
 
+def test_task_for_the_committed_demo_names_its_depth_image_colour_and_unit(tmp_path, capsys):
+    out = tmp_path / "task.json"
+    rc, _, _ = run_cli(["task", "hand me the mug", "--scene", REPO / "demo" / "mug", "--out", out], capsys)
+    assert rc == 0
+    task = load_task(out)
+    assert task.resolve(task.scene).resolve() == (REPO / "demo" / "mug" / "depth.png").resolve()
+    assert task.resolve(task.rgb).resolve() == (REPO / "demo" / "mug" / "rgb.png").resolve()
+    assert task.depth_unit_m == 1e-4 and task.camera is not None
+
+
 def test_a_part_without_a_mask_fails_clearly(mug_scene, tmp_path, capsys):
     scene_dir, _ = mug_scene
     out = tmp_path / "task.json"

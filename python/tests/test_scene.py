@@ -1,4 +1,5 @@
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import cv2
@@ -13,7 +14,7 @@ from unidiffgrasp.world.generate import make_scene
 from unidiffgrasp.world.noise import DepthNoise, apply_depth_noise
 from unidiffgrasp.world.render import pixel_rays
 from unidiffgrasp.world.scene import STREAM_NOISE, SceneConfig, generate_scene, render_scene, stream
-from unidiffgrasp.world.writer import read_organized_ply
+from unidiffgrasp.world.writer import DEPTH_PNG_UNIT_M, read_depth_png, read_organized_ply
 
 SCENE_FILES = ["scene.ply", "rgb.png", "object_mask.png", "part_mask.png", "task.json", "gt/gt.json"]
 
@@ -234,3 +235,36 @@ def test_cli_scene(tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         main(["scene", "--category", "teapot", "--out", str(tmp_path / "x")])
     assert e.value.code == 2
+
+
+def test_depth_png_scene_gives_back_the_ply_points_and_its_task_names_it(tmp_path, rig):
+    cfg = SceneConfig(image_scale=0.25, shadows=False)
+    make_scene("mug", 21, tmp_path / "ply", cfg, rig)
+    make_scene("mug", 21, tmp_path / "png", replace(cfg, depth_png=True), rig)
+    assert not (tmp_path / "png" / "scene.ply").exists()
+    for f in ["rgb.png", "object_mask.png", "part_mask.png", "gt/gt.json", "gt/object_00.ply"]:
+        assert (tmp_path / "ply" / f).read_bytes() == (tmp_path / "png" / f).read_bytes(), f
+    t = load_task(tmp_path / "png" / "task.json")
+    assert (t.scene, t.rgb, t.depth_unit_m) == ("depth.png", "rgb.png", DEPTH_PNG_UNIT_M)
+    assert load_task(tmp_path / "ply" / "task.json").to_dict().keys() == t.to_dict().keys() - {"rgb", "depth_unit_m"}
+    depth = cv2.imread(str(tmp_path / "png" / "depth.png"), cv2.IMREAD_UNCHANGED)
+    assert depth.dtype == np.uint16 and depth.shape == (180, 320)
+    ply, _, _ = read_organized_ply(tmp_path / "ply" / "scene.ply")
+    png = read_depth_png(tmp_path / "png" / "depth.png", t.camera)
+    valid = np.isfinite(ply[..., 2])
+    assert np.array_equal(valid, np.isfinite(png[..., 2])) and valid.mean() > 0.5
+    # 0.1 mm counts: every point comes back within half a count of depth
+    assert np.abs(png[valid] - ply[valid]).max() < 0.6 * DEPTH_PNG_UNIT_M
+    # and at a twelfth of the size
+    assert (tmp_path / "png" / "depth.png").stat().st_size < (tmp_path / "ply" / "scene.ply").stat().st_size / 8
+
+
+def test_committed_demo_scenes_are_what_make_demos_renders(tmp_path, rig):
+    """demo/mug and demo/pot are the committed outputs of demo/make_demos.sh (seeds 7 and 35)."""
+    repo = Path(__file__).resolve().parents[2]
+    cfg = SceneConfig(distractors=(2, 2), depth_png=True)
+    for name, category, seed in [("mug", "mug", 7), ("pot", "pot", 35)]:
+        make_scene(category, seed, tmp_path / name, cfg, rig)
+        rendered = sorted(p.relative_to(tmp_path / name) for p in (tmp_path / name).rglob("*") if p.is_file())
+        for f in rendered:  # (the folder may also hold what the README's commands write: result.json, render.png)
+            assert (repo / "demo" / name / f).read_bytes() == (tmp_path / name / f).read_bytes(), f"demo/{name}/{f}"

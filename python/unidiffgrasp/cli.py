@@ -25,7 +25,12 @@ def _cmd_scene(args: argparse.Namespace) -> int:
     from .world.noise import DepthNoise
     from .world.scene import SceneConfig
 
-    cfg = SceneConfig(image_scale=args.scale, noise=DepthNoise(enabled=not args.no_noise), shadows=not args.no_shadows)
+    cfg = SceneConfig(
+        image_scale=args.scale,
+        noise=DepthNoise(enabled=not args.no_noise),
+        shadows=not args.no_shadows,
+        depth_png=args.depth_png,
+    )
     if args.distractors is not None:
         cfg = replace(cfg, distractors=(args.distractors, args.distractors))
     rig = load_rig(args.rig) if args.rig else load_rig()
@@ -79,6 +84,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sc.add_argument("--scale", type=_scale, default=1.0, metavar="S", help="image scale, 1 = 1280x720 (default: 1)")
     sc.add_argument("--no-shadows", action="store_true", help="no cast shadows in rgb.png (faster)")
+    sc.add_argument(
+        "--depth-png",
+        action="store_true",
+        help="write the scene as depth.png (16-bit, 0.1 mm per count) instead of scene.ply: 0.8 MB, not 14",
+    )
     sc.add_argument("--rig", default=None, help="rig description (default: models/baxter/rig.json)")
     sc.set_defaults(func=_cmd_scene)
 

@@ -265,10 +265,12 @@ class Task:
     object: str
     parts: list[str]
     mode: str  # "single" | "dual"
-    scene: str  # organized or unorganized PLY, camera frame, metres
+    scene: str  # organized or unorganized PLY, camera frame, metres; or a 16-bit depth PNG
     part_masks: list[str]  # one (single, or dual to be split) or two (dual) 8-bit PNGs
     object_mask: str | None = None
     camera: Camera | None = None
+    rgb: str | None = None  # colour image of a depth PNG scene
+    depth_unit_m: float | None = None  # metres per count of a depth PNG scene (absent: 0.001)
     # Folder the relative paths are relative to (the task file's folder once loaded or saved).
     base_dir: Path | None = field(default=None, compare=False, repr=False)
 
@@ -294,6 +296,12 @@ class Task:
             raise MessageError(src, "field 'part_masks' must name one or two masks")
         if self.object_mask is not None and not isinstance(self.object_mask, str):
             raise MessageError(src, "field 'object_mask' must be a string")
+        if self.rgb is not None and not isinstance(self.rgb, str):
+            raise MessageError(src, "field 'rgb' must be a string")
+        if self.depth_unit_m is not None and not (
+            isinstance(self.depth_unit_m, (int, float)) and not isinstance(self.depth_unit_m, bool) and self.depth_unit_m > 0
+        ):
+            raise MessageError(src, "field 'depth_unit_m' must be a positive number")
 
     def to_dict(self) -> dict[str, Any]:
         doc: dict[str, Any] = {
@@ -308,6 +316,10 @@ class Task:
             "object_mask": self.object_mask,
             "part_masks": list(self.part_masks),
         }
+        if self.rgb is not None:
+            doc["rgb"] = self.rgb
+        if self.depth_unit_m is not None:
+            doc["depth_unit_m"] = float(self.depth_unit_m)
         if self.camera is not None:
             doc["camera"] = self.camera.to_dict()
         return doc
@@ -329,6 +341,8 @@ class Task:
             part_masks=_require_str_list(doc, "part_masks", src),
             object_mask=object_mask,
             camera=Camera.from_dict(cam_doc, src) if cam_doc is not None else None,
+            rgb=doc.get("rgb"),
+            depth_unit_m=doc.get("depth_unit_m"),
             base_dir=base_dir,
         )
         task.validate(src)

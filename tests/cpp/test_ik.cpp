@@ -14,6 +14,7 @@
 #include "unidiff/robot/inverse_kinematics.hpp"
 #include "unidiff/robot/kinematics.hpp"
 #include "unidiff/robot/robot_model.hpp"
+#include "unidiff/selection/single_arm.hpp"
 
 using namespace unidiff;
 
@@ -258,4 +259,42 @@ TEST(IkBenchmark, RunsAndReportsTheTableRegion) {
   EXPECT_NE(text.find("median"), std::string::npos);
   EXPECT_NE(text.find("table"), std::string::npos);
   EXPECT_THROW(runIkBenchmark(0, 3, out), std::invalid_argument);
+}
+
+TEST(ReachWithArm, PreGraspAndGraspLieOnOneIkBranch) {
+  // Grasp poses of random configurations: the approach from the pre-grasp
+  // 0.10 m back interpolates joints, so the two must be on one IK branch.
+  // Solving the pre-grasp with random restarts (as before) lands it on
+  // another branch for some poses: a wrist turned by about pi.
+  const RobotModel model = RobotModel::loadDefault();
+  KinematicsWorkspace ws(model);
+  const SelectionConfig cfg;
+  std::mt19937_64 rng(77);
+  int n = 0, reached = 0, flipped_with_restarts = 0;
+  double worst_move = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Arm arm = kArms[i % 2];
+    const Isometry3 T = forwardKinematics(model, ws, arm, randomJoints(model, arm, rng));
+    const Isometry3 T_pre = T * Isometry3(Eigen::Translation3d(0, 0, -0.10));
+    ++n;
+    const IkResult g = solveIk(model, ws, arm, T, cfg.ik);
+    if (g.solved()) {
+      const IkResult p = solveIk(model, ws, arm, T_pre, cfg.ik, &g.q);
+      if (p.solved() && (p.q - g.q).cwiseAbs().maxCoeff() > cfg.max_approach_joint_move) ++flipped_with_restarts;
+    }
+    const auto sol = reachWithArm(model, ws, arm, T, 0.10, cfg);
+    if (!sol) continue;
+    ++reached;
+    const double move = (sol->q_pregrasp - sol->q_grasp).cwiseAbs().maxCoeff();
+    worst_move = std::max(worst_move, move);
+    EXPECT_LE(move, cfg.max_approach_joint_move);
+    const Isometry3 F_pre = forwardKinematics(model, ws, arm, sol->q_pregrasp);
+    const Isometry3 F = forwardKinematics(model, ws, arm, sol->q_grasp);
+    EXPECT_LT((F_pre.translation() - T_pre.translation()).norm(), 1e-3);
+    EXPECT_LT((F.translation() - T.translation()).norm(), 1e-3);
+  }
+  std::printf("reachWithArm: %d of %d random poses reached, worst joint move %.2f rad; the pre-grasp by restarts "
+              "was on another branch for %d\n", reached, n, worst_move, flipped_with_restarts);
+  EXPECT_GE(reached, 0.8 * n);
+  EXPECT_GE(flipped_with_restarts, 10);  // the case this guards against is common
 }

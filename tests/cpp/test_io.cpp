@@ -119,6 +119,83 @@ TEST(SceneCloud, OnePointPerPixelBinaryPlyReadsTheSameAsThroughPcl) {
   EXPECT_THROW(readSceneCloud(dir / "b.ply"), InputError);
 }
 
+namespace {
+/// A 4 x 3 camera with the principal point off-centre, so that u and v matter.
+Camera smallCamera() {
+  Camera cam;
+  cam.fx = 100;
+  cam.fy = 120;
+  cam.cx = 1.5;
+  cam.cy = 0.5;
+  cam.width = 4;
+  cam.height = 3;
+  return cam;
+}
+
+template <class Fn>
+void expectInputError(Fn&& fn, const std::string& input, const std::string& words) {
+  try {
+    fn();
+    FAIL() << "no error for " << input;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(input), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+
+TEST(DepthImage, PixelsBackProjectThroughTheIntrinsicsAndZeroIsNoReturn) {
+  TempDir dir;
+  cv::Mat1w depth(3, 4, std::uint16_t(5000));  // 0.5 m at 0.1 mm per count
+  depth(2, 3) = 12345;
+  depth(1, 0) = 0;
+  cv::imwrite((dir / "depth.png").string(), depth);
+  cv::Mat3b rgb(3, 4, cv::Vec3b(1, 2, 3));
+  rgb(2, 3) = cv::Vec3b(9, 8, 7);
+  cv::imwrite((dir / "rgb.png").string(), rgb);
+
+  const SceneScan s = readScene({dir / "depth.png", dir / "rgb.png", 1e-4}, smallCamera());
+  ASSERT_EQ(s.cloud.width, 4u);
+  ASSERT_EQ(s.cloud.height, 3u);
+  const pcl::PointXYZ& p = s.cloud(3, 2);  // (u, v)
+  EXPECT_NEAR(p.z, 1.2345, 1e-6);
+  EXPECT_NEAR(p.x, 1.2345 * (3 - 1.5) / 100, 1e-6);
+  EXPECT_NEAR(p.y, 1.2345 * (2 - 0.5) / 120, 1e-6);
+  EXPECT_TRUE(std::isnan(s.cloud(0, 1).z));
+  EXPECT_FALSE(s.cloud.is_dense);
+  EXPECT_EQ(countValid(s.cloud), 11u);
+  ASSERT_EQ(s.colour.rows, 3);
+  EXPECT_EQ(s.colour(2, 3), cv::Vec3b(9, 8, 7));
+
+  // The unit scales z, and a .ply still goes to the PLY reader.
+  EXPECT_NEAR(readScene({dir / "depth.png", std::nullopt, 1e-3}, smallCamera()).cloud(3, 2).z, 12.345, 1e-5);
+  pcl::io::savePLYFileBinary((dir / "c.ply").string(), smallOrganized());
+  EXPECT_EQ(readScene({dir / "c.ply", std::nullopt, 1e-3}, smallCamera()).cloud.width, 4u);
+}
+
+TEST(DepthImage, BadDepthOrColourImagesNameTheFileAndTheProblem) {
+  TempDir dir;
+  const Camera cam = smallCamera();
+  const auto depth = dir / "depth.png";
+  expectInputError([&] { readScene({depth, std::nullopt, 1e-3}, cam); }, "depth.png", "file not found");
+  cv::imwrite(depth.string(), cv::Mat1b(3, 4, std::uint8_t(50)));
+  expectInputError([&] { readScene({depth, std::nullopt, 1e-3}, cam); }, "depth.png", "16-bit single-channel");
+  cv::imwrite(depth.string(), cv::Mat1w(4, 5, std::uint16_t(500)));
+  expectInputError([&] { readScene({depth, std::nullopt, 1e-3}, cam); }, "depth.png", "5 x 4 but the camera is 4 x 3");
+  cv::imwrite(depth.string(), cv::Mat1w(3, 4, std::uint16_t(0)));
+  expectInputError([&] { readScene({depth, std::nullopt, 1e-3}, cam); }, "depth.png", "no valid pixel");
+  {
+    std::ofstream f(depth, std::ios::binary);
+    f << "\x89PNG not really";
+  }
+  expectInputError([&] { readScene({depth, std::nullopt, 1e-3}, cam); }, "depth.png", "not an image");
+  cv::imwrite(depth.string(), cv::Mat1w(3, 4, std::uint16_t(500)));
+  expectInputError([&] { readScene({depth, dir / "rgb.png", 1e-3}, cam); }, "rgb.png", "file not found");
+  cv::imwrite((dir / "rgb.png").string(), cv::Mat3b(2, 4, cv::Vec3b(0, 0, 0)));
+  expectInputError([&] { readScene({depth, dir / "rgb.png", 1e-3}, cam); }, "rgb.png", "4 x 2 but the depth image is 4 x 3");
+  expectInputError([&] { readScene({depth, std::nullopt, -1.0}, cam); }, "depth.png", "depth unit");
+}
+
 TEST(SceneCloud, APlyWithoutXyzIsAnError) {
   TempDir dir;
   std::ofstream(dir / "n.ply") << "ply\nformat ascii 1.0\nelement vertex 1\nproperty float intensity\nend_header\n0.5\n";

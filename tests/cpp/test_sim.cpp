@@ -218,7 +218,7 @@ GraspPlan handleGrasp(const Robot& r, const Eigen::Vector3d& offset) {
   g.T_base_grasp.translation() = kMugAt + Eigen::Vector3d(0, 0.0725, 0.03) + offset;
   g.width = 0.015;
   g.open_width = r.gripper.widthMax();
-  const auto reached = reachWithArm(r.model, ws, g.arm, g.T_base_grasp, r.gripper.pregraspDistance(), IkConfig());
+  const auto reached = reachWithArm(r.model, ws, g.arm, g.T_base_grasp, r.gripper.pregraspDistance(), SelectionConfig());
   EXPECT_TRUE(reached.has_value());
   if (reached) {
     g.grasp = reached->q_grasp;

@@ -32,6 +32,8 @@ namespace {
 
 struct GraspOptions {
   std::string scene;
+  std::string rgb;
+  double depth_unit_m = 0;  // 0: the task's, else 1 mm
   std::vector<std::string> masks;
   std::string object_mask;
   std::string task;
@@ -51,7 +53,7 @@ struct GraspOptions {
 /// Everything one plan needs, after the task file and the flags are merged.
 struct PlanInputs {
   std::string id = "cli";
-  std::filesystem::path scene;
+  SceneSource scene;
   std::vector<std::filesystem::path> part_masks;
   std::optional<std::filesystem::path> object_mask;
   ArmMode mode = ArmMode::Single;
@@ -64,7 +66,7 @@ PlanInputs mergeInputs(const GraspOptions& o) {
   if (!o.task.empty()) {
     const Task t = loadTask(o.task);
     p.id = t.id;
-    p.scene = t.scene;
+    p.scene = {t.scene, t.rgb, t.depth_unit_m};
     p.part_masks = t.part_masks;
     p.object_mask = t.object_mask;
     p.mode = t.mode;
@@ -74,11 +76,14 @@ PlanInputs mergeInputs(const GraspOptions& o) {
     }
   }
   // Flags override the task.
-  if (!o.scene.empty()) p.scene = o.scene;
+  if (!o.scene.empty()) p.scene = {o.scene, std::nullopt, p.scene.depth_unit_m};
+  if (!o.rgb.empty()) p.scene.colour = std::filesystem::path(o.rgb);
+  if (o.depth_unit_m < 0) throw InputError("--depth-unit", "must be positive metres per count");
+  if (o.depth_unit_m > 0) p.scene.depth_unit_m = o.depth_unit_m;
   if (!o.masks.empty()) p.part_masks.assign(o.masks.begin(), o.masks.end());
   if (!o.object_mask.empty()) p.object_mask = std::filesystem::path(o.object_mask);
   if (!o.mode.empty()) p.mode = parseArmMode(o.mode, "--mode");
-  if (p.scene.empty()) throw InputError("--scene", "no scene cloud given (use --scene or --task)");
+  if (p.scene.file.empty()) throw InputError("--scene", "no scene cloud given (use --scene or --task)");
   if (p.part_masks.empty()) throw InputError("--mask", "no part mask given (use --mask or --task)");
   if (p.part_masks.size() > 2) throw InputError("--mask", "at most two part masks (the two regions of a dual-arm task)");
   if (p.mode == ArmMode::Single && p.part_masks.size() == 2) {
@@ -159,10 +164,10 @@ int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanne
   if (!o.render.empty()) requireOutputFolder(o.render);
   if (!o.grasps_ply.empty()) requireOutputFolder(o.grasps_ply);
 
-  const SceneScan scan = readSceneCloud(in.scene);
+  const SceneScan scan = readScene(in.scene, in.camera);
   GroundingInputs gi;
   gi.scene_camera = &scan.cloud;
-  gi.scene_name = in.scene.string();
+  gi.scene_name = in.scene.file.string();
   gi.camera = in.camera;
   gi.mode = in.mode;
   for (const auto& m : in.part_masks) gi.part_masks.push_back({readMask(m), m.string()});
@@ -284,7 +289,11 @@ int runGraspCli(int argc, char** argv) {
       "unidiff_grasp"};
   GraspOptions o;
   PlannerConfig cfg;
-  app.add_option("--scene", o.scene, "scene.ply: points in the camera frame (m), organized or unorganized");
+  app.add_option("--scene", o.scene,
+                 "scene.ply: points in the camera frame (m), organized or unorganized; or depth.png: 16-bit depth "
+                 "image (0 = no return) of the task's (or the rig's) camera");
+  app.add_option("--rgb", o.rgb, "with a depth.png scene: its colour image, drawn under --render");
+  app.add_option("--depth-unit", o.depth_unit_m, "with a depth.png scene: metres per count (default: the task's, else 0.001)");
   app.add_option("--mask", o.masks, "part mask PNG (non-zero = inside); twice for the two regions of a dual-arm task")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);

@@ -47,7 +47,7 @@ int runGroundingBenchmark(const std::filesystem::path& task_file, int runs, std:
     for (bool use_object_mask : {true, false}) {
       if (use_object_mask == false && !task.object_mask) continue;
       StageTimer t;
-      const SceneScan scan = readSceneCloud(task.scene);
+      const SceneScan scan = readScene({task.scene, task.rgb, task.depth_unit_m}, camera);
       t.mark("read_ply");
       GroundingInputs in;
       in.scene_camera = &scan.cloud;

@@ -68,7 +68,9 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   auto adds = adder("selection", "Selection (reachability, part hit)");
   adds("max-ik-candidates", cfg.selection.max_ik_candidates, "IK is tried on at most this many collision-free grasps");
   adds("min-squeeze", cfg.selection.min_squeeze, "m; what lies between the pads must be this much wider than their closed gap");
-  adds("ik-restarts", cfg.selection.ik.max_restarts, "random IK restarts per solve");
+  adds("ik-restarts", cfg.selection.ik.max_restarts, "random IK restarts per solve (of the grasp; the pre-grasp starts from it)");
+  adds("max-approach-joint-move", cfg.selection.max_approach_joint_move,
+       "rad; no joint may move more than this from the pre-grasp to the grasp (same IK branch)");
   adds("part-reach", cfg.part_hit.reach, "m; a grasp is on Pt when its centre is this close to a Pt point");
 
   DualArmConfig& u = cfg.dual;

@@ -12,6 +12,7 @@
 #include <pcl/conversions.h>
 #include <pcl/console/print.h>
 #include <pcl/io/ply_io.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "unidiff/common/error.hpp"
 
@@ -211,6 +212,67 @@ SceneScan readSceneCloud(const std::filesystem::path& file) {
   }
   cloud.is_dense = dense;
   return scan;
+}
+
+SceneScan readDepthImage(const std::filesystem::path& depth, double depth_unit_m, const Camera& camera,
+                         const std::optional<std::filesystem::path>& colour) {
+  const std::string name = depth.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(depth, ec)) throw InputError(name, "file not found");
+  if (!(depth_unit_m > 0) || !std::isfinite(depth_unit_m)) throw InputError(name, "the depth unit must be positive metres per count");
+  const cv::Mat img = cv::imread(name, cv::IMREAD_UNCHANGED);
+  if (img.empty()) throw InputError(name, "not an image OpenCV can read (a depth scene is a 16-bit PNG)");
+  if (img.depth() != CV_16U || img.channels() != 1) {
+    throw InputError(name, "a depth image must be 16-bit single-channel, this one has " + std::to_string(img.channels()) +
+                               " channel(s) of " + std::to_string(8 * img.elemSize1()) + " bits");
+  }
+  if (img.cols != camera.width || img.rows != camera.height) {
+    throw InputError(name, "the depth image is " + std::to_string(img.cols) + " x " + std::to_string(img.rows) +
+                               " but the camera is " + std::to_string(camera.width) + " x " + std::to_string(camera.height));
+  }
+  SceneScan scan;
+  Cloud& cloud = scan.cloud;
+  cloud.resize(static_cast<std::size_t>(img.total()));
+  cloud.width = static_cast<std::uint32_t>(img.cols);
+  cloud.height = static_cast<std::uint32_t>(img.rows);
+  constexpr float nan = std::numeric_limits<float>::quiet_NaN();
+  std::size_t valid = 0;
+  for (int v = 0; v < img.rows; ++v) {
+    const auto* row = img.ptr<std::uint16_t>(v);
+    for (int u = 0; u < img.cols; ++u) {
+      pcl::PointXYZ& p = cloud.points[static_cast<std::size_t>(v) * img.cols + u];
+      if (row[u] == 0) {
+        p.x = p.y = p.z = nan;
+        continue;
+      }
+      const double z = row[u] * depth_unit_m;
+      p.x = static_cast<float>(z * (u - camera.cx) / camera.fx);
+      p.y = static_cast<float>(z * (v - camera.cy) / camera.fy);
+      p.z = static_cast<float>(z);
+      ++valid;
+    }
+  }
+  if (valid == 0) throw InputError(name, "the depth image has no valid pixel (all zero)");
+  cloud.is_dense = valid == cloud.size();
+  if (colour) {
+    const std::string cname = colour->string();
+    if (!std::filesystem::is_regular_file(*colour, ec)) throw InputError(cname, "file not found");
+    const cv::Mat rgb = cv::imread(cname, cv::IMREAD_COLOR);
+    if (rgb.empty()) throw InputError(cname, "not an image OpenCV can read");
+    if (rgb.cols != img.cols || rgb.rows != img.rows) {
+      throw InputError(cname, "the colour image is " + std::to_string(rgb.cols) + " x " + std::to_string(rgb.rows) +
+                                  " but the depth image is " + std::to_string(img.cols) + " x " + std::to_string(img.rows));
+    }
+    scan.colour = rgb;
+  }
+  return scan;
+}
+
+SceneScan readScene(const SceneSource& source, const Camera& camera) {
+  if (source.file.extension() == ".png" || source.file.extension() == ".PNG") {
+    return readDepthImage(source.file, source.depth_unit_m, camera, source.colour);
+  }
+  return readSceneCloud(source.file);
 }
 
 std::size_t countValid(const Cloud& cloud) {

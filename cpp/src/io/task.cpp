@@ -47,6 +47,11 @@ Task loadTask(const std::filesystem::path& file) {
   t.parts = stringList(doc, "parts", in);
   t.mode = parseArmMode(requireString(doc, "mode", in), in + " (field 'mode')");
   t.scene = resolve(dir, requireString(doc, "scene", in));
+  if (doc.contains("rgb") && !doc.at("rgb").is_null()) t.rgb = resolve(dir, requireString(doc, "rgb", in));
+  if (doc.contains("depth_unit_m") && !doc.at("depth_unit_m").is_null()) {
+    t.depth_unit_m = requireNumber(doc, "depth_unit_m", in);
+    if (!(t.depth_unit_m > 0)) throw InputError(in, "field 'depth_unit_m' must be positive");
+  }
   if (doc.contains("object_mask") && !doc.at("object_mask").is_null()) {
     t.object_mask = resolve(dir, requireString(doc, "object_mask", in));
   }

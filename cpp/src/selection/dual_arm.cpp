@@ -33,7 +33,7 @@ Kept pruneArm(Arm arm, const std::vector<Candidate>& candidates, const CloudColl
     ++funnel.collision_free;
     if (static_cast<int>(kept.index.size()) >= cfg.pair_candidates || funnel.ik_tried >= cfg.max_ik_candidates) continue;
     ++funnel.ik_tried;
-    if (auto sol = reachWithArm(robot, ws, arm, candidates[i].T_base_grasp, pregrasp_distance, selection.ik)) {
+    if (auto sol = reachWithArm(robot, ws, arm, candidates[i].T_base_grasp, pregrasp_distance, selection)) {
       kept.index.push_back(i);
       kept.solution.push_back(*sol);
     }

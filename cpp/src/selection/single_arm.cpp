@@ -4,25 +4,43 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <tuple>
+#include <utility>
 
 namespace unidiff {
 
 std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorkspace& ws, Arm arm,
-                                        const Isometry3& T_base_grasp, double pregrasp_distance, const IkConfig& ik) {
-  const IkResult grasp = solveIk(robot, ws, arm, T_base_grasp, ik);
-  if (!grasp.solved()) return std::nullopt;
+                                        const Isometry3& T_base_grasp, double pregrasp_distance,
+                                        const SelectionConfig& cfg) {
   const Isometry3 T_pre = T_base_grasp * Isometry3(Eigen::Translation3d(0, 0, -pregrasp_distance));
-  const IkResult pre = solveIk(robot, ws, arm, T_pre, ik, &grasp.q);
-  if (!pre.solved()) return std::nullopt;
-  const double margin = std::min(jointLimitMargin(robot, arm, grasp.q), jointLimitMargin(robot, arm, pre.q));
-  return ArmSolution{arm, pre.q, grasp.q, margin};
+  IkConfig seeded_only = cfg.ik;
+  seeded_only.max_restarts = 0;
+  // One end solved with restarts, the other with the single attempt seeded
+  // there: both on one IK branch, or nullopt.
+  auto pair = [&](const Isometry3& T_first, const Isometry3& T_second) -> std::optional<std::pair<ArmJoints, ArmJoints>> {
+    const IkResult first = solveIk(robot, ws, arm, T_first, cfg.ik);
+    if (!first.solved()) return std::nullopt;
+    const IkResult second = solveIk(robot, ws, arm, T_second, seeded_only, &first.q);
+    if (!second.solved() || (second.q - first.q).cwiseAbs().maxCoeff() > cfg.max_approach_joint_move) return std::nullopt;
+    return std::make_pair(first.q, second.q);
+  };
+  ArmJoints q_grasp, q_pre;
+  if (const auto gp = pair(T_base_grasp, T_pre)) {
+    std::tie(q_grasp, q_pre) = *gp;
+  } else if (const auto pg = pair(T_pre, T_base_grasp)) {  // the grasp's branch did not reach back: start at the pre-grasp
+    std::tie(q_pre, q_grasp) = *pg;
+  } else {
+    return std::nullopt;
+  }
+  const double margin = std::min(jointLimitMargin(robot, arm, q_grasp), jointLimitMargin(robot, arm, q_pre));
+  return ArmSolution{arm, q_pre, q_grasp, margin};
 }
 
 std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspace& ws, const Isometry3& T_base_grasp,
-                                      double pregrasp_distance, const IkConfig& ik) {
+                                      double pregrasp_distance, const SelectionConfig& cfg) {
   std::optional<ArmSolution> best;
   for (Arm arm : {Arm::Left, Arm::Right}) {
-    const auto sol = reachWithArm(robot, ws, arm, T_base_grasp, pregrasp_distance, ik);
+    const auto sol = reachWithArm(robot, ws, arm, T_base_grasp, pregrasp_distance, cfg);
     if (sol && (!best || sol->margin > best->margin)) best = sol;
   }
   return best;
@@ -43,7 +61,7 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
   for (std::size_t i : clear) {
     if (out.ik_tried >= cfg.max_ik_candidates) break;
     ++out.ik_tried;
-    if (auto sol = reachGrasp(robot, ws, candidates[i].T_base_grasp, pregrasp_distance, cfg.ik)) {
+    if (auto sol = reachGrasp(robot, ws, candidates[i].T_base_grasp, pregrasp_distance, cfg)) {
       out.chosen = i;
       out.solution = sol;
       break;

@@ -52,6 +52,7 @@ class SceneFolder:
     rgb: Path | None
     camera: Camera | None
     target: str | None = None
+    depth_unit_m: float | None = None  # a depth.png scene's unit (from the folder's task.json)
     mask_parts: list[str] = field(default_factory=list)
     union_mask: Path | None = None
     part_masks: dict[str, Path] = field(default_factory=dict)
@@ -83,8 +84,10 @@ def read_scene_folder(path: Path | str) -> SceneFolder:
     if not d.is_dir():
         raise MessageError(str(d), "scene folder not found")
     scene = d / "scene.ply"
+    if not scene.is_file() and (d / "depth.png").is_file():
+        scene = d / "depth.png"
     if not scene.is_file():
-        raise MessageError(str(scene), "file not found (a scene folder holds scene.ply and its masks)")
+        raise MessageError(str(scene), "file not found (a scene folder holds scene.ply or depth.png, and its masks)")
     om = d / "object_mask.png"
     rgb = d / "rgb.png"
     folder = SceneFolder(d, scene, om if om.is_file() else None, rgb if rgb.is_file() else None, None)
@@ -93,6 +96,7 @@ def read_scene_folder(path: Path | str) -> SceneFolder:
     if (d / "task.json").is_file():
         scene_task = load_task(d / "task.json")
         folder.camera = scene_task.camera
+        folder.depth_unit_m = scene_task.depth_unit_m
         folder.target = canonical_category(scene_task.object) or scene_task.object
         folder.mask_parts = list(scene_task.parts)
     gt_path = d / "gt" / "gt.json"
@@ -159,8 +163,11 @@ def build_task(
         object_mask = _path_for(folder.object_mask, task_dir) if folder.object_mask else None
         part_masks = [_path_for(m, task_dir) for m in masks]
         camera = folder.camera
+        depth_scene = folder.scene.suffix == ".png"
+        rgb = _path_for(folder.rgb, task_dir) if depth_scene and folder.rgb else None
+        depth_unit = folder.depth_unit_m if depth_scene else None
     else:  # the file names of a scene folder, beside task.json
-        scene, object_mask, camera = "scene.ply", "object_mask.png", None
+        scene, object_mask, camera, rgb, depth_unit = "scene.ply", "object_mask.png", None, None, None
         two = decision.mode == "dual" and len(decision.parts) == 2
         part_masks = ["part_mask_left.png", "part_mask_right.png"] if two else ["part_mask.png"]
     return Task(
@@ -173,6 +180,8 @@ def build_task(
         part_masks=part_masks,
         object_mask=object_mask,
         camera=camera,
+        rgb=rgb,
+        depth_unit_m=depth_unit,
     )
 
 

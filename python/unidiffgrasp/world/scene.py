@@ -68,6 +68,9 @@ class SceneConfig:
     min_part_pixels: int = 300  # at full resolution
     layout_attempts: int = 40
     shadows: bool = True
+    # Write the scene as depth.png (16-bit, DEPTH_PNG_UNIT_M per count, 0 = no return) instead of
+    # scene.ply: a twelfth of the size, for scenes that are committed (the demos).
+    depth_png: bool = False
     # The stand of a flat dual-arm target, as fractions of the target's footprint along its long axis
     # (length) and across it (depth), and its height (m).
     stand_length_fraction: tuple[float, float] = (0.45, 0.65)

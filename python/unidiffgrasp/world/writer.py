@@ -2,6 +2,8 @@
 
 DIR/
   scene.ply              organized binary PLY, camera frame, m, NaN = no return, rgb
+  depth.png              instead of scene.ply with SceneConfig.depth_png: 16-bit z in units of
+                         DEPTH_PNG_UNIT_M (0 = no return); task.json names it with "rgb" and "depth_unit_m"
   rgb.png                8-bit colour image
   object_mask.png        255 on the target object
   part_mask.png          255 on the task's part(s) (dual: both handles, or the one part to split)
@@ -33,6 +35,7 @@ from .scene import TARGET_INSTANCE, Scene, SceneConfig
 
 SCENE_GT_TYPE = "unidiffgrasp.scene_gt"
 SCENE_GT_VERSION = 1
+DEPTH_PNG_UNIT_M = 1e-4  # 0.1 mm per count: 6.5 m of range, far below the sensor noise
 PLY_DTYPE = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("red", "u1"), ("green", "u1"), ("blue", "u1")])
 
 
@@ -79,6 +82,32 @@ def write_organized_ply(path: Path | str, points: np.ndarray, rgb: np.ndarray) -
         f.write(v.tobytes())
 
     _atomic_bytes(path, write)
+
+
+def write_depth_png(path: Path | str, points: np.ndarray, unit_m: float = DEPTH_PNG_UNIT_M) -> None:
+    """points: (H, W, 3) camera-frame metres (NaN = no return) -> 16-bit z image, 0 = no return.
+
+    The points must lie on their pixels' rays (as rendered), so that z and the
+    intrinsics give them back; depths beyond the 16-bit range become no return.
+    """
+    z = points[..., 2]
+    counts = np.where(np.isfinite(z), np.round(np.nan_to_num(z) / unit_m), 0)
+    counts = np.where((counts > 0) & (counts <= 65535), counts, 0).astype(np.uint16)
+    ok, buf = cv2.imencode(".png", counts, [cv2.IMWRITE_PNG_COMPRESSION, 9])
+    if not ok:
+        raise OSError(f"{path}: could not encode the depth PNG")
+    _atomic_bytes(Path(path), lambda f: f.write(buf.tobytes()))
+
+
+def read_depth_png(path: Path | str, camera: Camera, unit_m: float = DEPTH_PNG_UNIT_M) -> np.ndarray:
+    """Inverse of write_depth_png: (H, W, 3) float32 camera-frame points, NaN = no return."""
+    counts = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if counts is None or counts.dtype != np.uint16 or counts.ndim != 2:
+        raise OSError(f"{path}: not a 16-bit single-channel PNG")
+    H, W = counts.shape
+    v, u = np.mgrid[0:H, 0:W]
+    z = np.where(counts > 0, counts * unit_m, np.nan)
+    return np.stack([z * (u - camera.cx) / camera.fx, z * (v - camera.cy) / camera.fy, z], axis=-1).astype(np.float32)
 
 
 def read_organized_ply(path: Path | str) -> tuple[np.ndarray, np.ndarray, dict[str, int]]:
@@ -130,7 +159,10 @@ def write_scene(
     gt_dir = out / "gt"
     gt_dir.mkdir(parents=True, exist_ok=True)
 
-    write_organized_ply(out / "scene.ply", points, rgb)
+    if config.depth_png:
+        write_depth_png(out / "depth.png", points)
+    else:
+        write_organized_ply(out / "scene.ply", points, rgb)
     _write_png(out / "rgb.png", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
     on_target = clean.instance == TARGET_INSTANCE
     _write_png(out / "object_mask.png", _mask(on_target))
@@ -210,10 +242,12 @@ def write_scene(
         object=scene.category,
         parts=list(scene.task_parts),
         mode=scene.mode,
-        scene="scene.ply",
+        scene="depth.png" if config.depth_png else "scene.ply",
         part_masks=mask_files,
         object_mask="object_mask.png",
         camera=camera,
+        rgb="rgb.png" if config.depth_png else None,
+        depth_unit_m=DEPTH_PNG_UNIT_M if config.depth_png else None,
     )
     save_task(task, out / "task.json")
     return task

@@ -24,7 +24,9 @@ struct Task {
   std::string object;                  ///< object category named by the reasoner
   std::vector<std::string> parts;      ///< part names, one per target region
   ArmMode mode = ArmMode::Single;
-  std::filesystem::path scene;         ///< scene.ply (absolute after loading)
+  std::filesystem::path scene;         ///< scene.ply or depth.png (absolute after loading)
+  std::optional<std::filesystem::path> rgb;  ///< colour image of a depth.png scene (field "rgb")
+  double depth_unit_m = 0.001;         ///< metres per count of a depth.png scene (field "depth_unit_m")
   std::optional<std::filesystem::path> object_mask;
   std::vector<std::filesystem::path> part_masks;  ///< one or two
   std::optional<Camera> camera;        ///< absent: the rig camera

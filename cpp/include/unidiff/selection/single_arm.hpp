@@ -22,7 +22,19 @@ struct SelectionConfig {
   /// labels' width_ok). A mug handle 10 mm thick cannot be held across its
   /// thickness by pads that close to 16 mm.
   double min_squeeze = 0.002;
-  IkConfig ik;                 ///< per solve
+  /// rad; the pre-grasp's joints may differ from the grasp's by at most this
+  /// much (each joint). The approach interpolates joints, and a pre-grasp on
+  /// another IK branch (a wrist turned by pi) sweeps the gripper through the
+  /// scene or the arm itself instead of moving it 0.10 m along its axis.
+  double max_approach_joint_move = 0.8;
+  /// Per solve. Restarts, not CPU time, bound it, so that the same inputs
+  /// give the same plan on any machine and under any load (a sanitizer
+  /// build included); an unreachable pose costs its 30 restarts, about 5 ms.
+  IkConfig ik = [] {
+    IkConfig c;
+    c.time_budget_ms = 1e4;
+    return c;
+  }();
 };
 
 struct Candidate {
@@ -38,15 +50,19 @@ struct ArmSolution {
 };
 
 /// `arm` at the grasp and at its pre-grasp (backed off `pregrasp_distance`
-/// along -z); nullopt when either solve fails. The pre-grasp IK starts from
-/// the grasp solution, so the approach is a short joint-space move.
+/// along -z) on one IK branch: no joint moves more than
+/// cfg.max_approach_joint_move between them. The grasp is solved (with
+/// restarts) and the pre-grasp by the one attempt seeded there (restarts may
+/// land on another branch); when that fails, the other way round. nullopt
+/// when neither order gives such a pair.
 std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorkspace& ws, Arm arm,
-                                        const Isometry3& T_base_grasp, double pregrasp_distance, const IkConfig& ik);
+                                        const Isometry3& T_base_grasp, double pregrasp_distance,
+                                        const SelectionConfig& cfg);
 
 /// The arm that reaches both the grasp and its pre-grasp with the larger
 /// joint-limit margin; nullopt when neither does.
 std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspace& ws, const Isometry3& T_base_grasp,
-                                      double pregrasp_distance, const IkConfig& ik);
+                                      double pregrasp_distance, const SelectionConfig& cfg);
 
 struct SingleArmSelection {
   std::optional<std::size_t> chosen;   ///< index into the candidates
