@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "unidiff/collision/arm_collider.hpp"
 #include "unidiff/collision/cloud_collider.hpp"
 #include "unidiff/collision/collision_config.hpp"
 #include "unidiff/collision/gripper_collision_model.hpp"
@@ -14,6 +15,8 @@
 #include "unidiff/collision/mesh_collider.hpp"
 #include "unidiff/common/error.hpp"
 #include "unidiff/robot/gripper.hpp"
+#include "unidiff/robot/robot_model.hpp"
+#include "unidiff/selection/single_arm.hpp"
 
 using namespace unidiff;
 
@@ -517,4 +520,72 @@ TEST(CloudCollider, SpeedOn50kPoints) {
   EXPECT_LT(colliding, 1800);
   // Generous ceiling (sanitizer and debug builds included); Release is ~100x under it.
   EXPECT_LT(strict_us, 2000.0);
+}
+
+namespace {
+/// A table top at z = -0.15 m (base frame) sampled every 1 cm, x 0.3..1.0, y -0.6..0.6.
+pcl::PointCloud<pcl::PointXYZ> tableTop() {
+  pcl::PointCloud<pcl::PointXYZ> c;
+  for (double x = 0.3; x <= 1.0; x += 0.01)
+    for (double y = -0.6; y <= 0.6; y += 0.01) c.push_back(pcl::PointXYZ(float(x), float(y), -0.15f));
+  return c;
+}
+void addBlob(pcl::PointCloud<pcl::PointXYZ>& c, const Eigen::Vector3d& at, int n) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.01, 0.01);
+  for (int i = 0; i < n; ++i) c.push_back(pcl::PointXYZ(float(at.x() + u(rng)), float(at.y() + u(rng)), float(at.z() + u(rng))));
+}
+}  // namespace
+
+TEST(ArmCollider, LinksFollowTheUrdfAndHitPointsOnlyInsideThem) {
+  const RobotModel robot = RobotModel::loadDefault();
+  const ArmColliderConfig cfg;  // margin 5 mm, 3 points allowed
+  const ArmCollider empty(robot, tableTop(), cfg);
+  for (Arm arm : {Arm::Left, Arm::Right}) {
+    const ArmJoints q = robot.neutral(arm);
+    const std::vector<LinkCapsule> links = empty.capsules(arm, q);
+    ASSERT_EQ(links.size(), 9u);  // upper shoulder .. wrist (radius 0.06), hand, gripper base
+    EXPECT_NEAR(links.front().radius, 0.065, 1e-12);
+    EXPECT_TRUE(links.back().beyond_wrist);
+    // Neutral holds the arms well above the table.
+    EXPECT_FALSE(empty.hit(arm, q)) << *empty.hit(arm, q);
+  }
+  // Points at the left lower forearm's axis: a hit there, and only for the left arm.
+  const ArmJoints q = robot.neutral(Arm::Left);
+  const LinkCapsule forearm = empty.capsules(Arm::Left, q)[5];
+  ASSERT_EQ(forearm.link, "left_lower_forearm");
+  const Eigen::Vector3d mid = (forearm.a + forearm.b) / 2;
+  pcl::PointCloud<pcl::PointXYZ> few = tableTop(), many = tableTop(), beside = tableTop();
+  addBlob(few, mid, 3);
+  addBlob(many, mid, 20);
+  const Eigen::Vector3d side = (forearm.b - forearm.a).unitOrthogonal();
+  addBlob(beside, mid + (forearm.radius + 0.02) * side, 20);  // 2 cm outside its surface (blob half-width 1 cm)
+  EXPECT_FALSE(ArmCollider(robot, few, cfg).hit(Arm::Left, q));  // within allowed_points
+  EXPECT_EQ(ArmCollider(robot, many, cfg).hit(Arm::Left, q).value_or(""), "left_lower_forearm");
+  EXPECT_FALSE(ArmCollider(robot, many, cfg).hit(Arm::Right, robot.neutral(Arm::Right)));
+  EXPECT_FALSE(ArmCollider(robot, beside, cfg).hit(Arm::Left, q));
+  ArmColliderConfig off = cfg;
+  off.enabled = false;
+  EXPECT_FALSE(ArmCollider(robot, many, off).hit(Arm::Left, q));
+}
+
+TEST(ArmCollider, ReachRejectsAGraspWhoseArmPathCrossesAnObstacle) {
+  const RobotModel robot = RobotModel::loadDefault();
+  KinematicsWorkspace ws(robot);
+  const SelectionConfig cfg;
+  // A top-down grasp in front of the left arm, 10 cm above the table.
+  Isometry3 T = Isometry3::Identity();
+  T.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();  // approach -z
+  T.translation() = Eigen::Vector3d(0.65, 0.25, -0.05);
+  const ArmCollider clear(robot, tableTop(), cfg.arm_links);
+  const auto ok = reachWithArm(robot, ws, Arm::Left, T, 0.10, cfg, &clear);
+  ASSERT_TRUE(ok);
+  // An obstacle where the elbow passes half way from neutral to the via pose.
+  const ArmJoints half = 0.5 * (robot.neutral(Arm::Left) + ok->q_via);
+  const LinkCapsule elbow = clear.capsules(Arm::Left, half)[3];
+  pcl::PointCloud<pcl::PointXYZ> cloud = tableTop();
+  addBlob(cloud, (elbow.a + elbow.b) / 2, 30);
+  const ArmCollider blocked(robot, cloud, cfg.arm_links);
+  EXPECT_FALSE(reachWithArm(robot, ws, Arm::Left, T, 0.10, cfg, &blocked));
+  EXPECT_TRUE(reachWithArm(robot, ws, Arm::Left, T, 0.10, cfg));  // without the check it still reaches
 }

@@ -125,6 +125,7 @@ GraspResult GraspPlanner::graspResult(const Candidate& c, const ArmSolution& sol
   for (int j = 0; j < kArmJoints; ++j) {
     out.joint_positions.emplace_back(names[static_cast<std::size_t>(j)], sol.q_grasp[j]);
     out.pregrasp_joint_positions.emplace_back(names[static_cast<std::size_t>(j)], sol.q_pregrasp[j]);
+    out.via_joint_positions.emplace_back(names[static_cast<std::size_t>(j)], sol.q_via[j]);
   }
   return out;
 }
@@ -143,7 +144,10 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   const std::vector<Candidate>& candidates = s.candidates;
   const CloudCollider scene(collision_model_, cropToGrippers(g.scene, candidates, gripper()), cfg.collision);
   timer.mark("scene_collider");
-  const SingleArmSelection sel = selectSingleArm(candidates, scene, robot_, gripper().pregraspDistance(), cfg.selection);
+  const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links);
+  timer.mark("arm_collider");
+  const SingleArmSelection sel =
+      selectSingleArm(candidates, scene, robot_, gripper().pregraspDistance(), cfg.selection, &arm_links);
   timer.mark("selection");
 
   r.candidates.emplace_back("samples", static_cast<long long>(s.all.size()));
@@ -160,7 +164,8 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
                                                     ? "no sample on the part has something to squeeze between its pads"
                                                     : "no sample has something to squeeze between its pads")
                : sel.collision_free == 0    ? "every candidate collides with the scene"
-                                             : "no collision-free candidate is reachable by either arm";
+                                             : "no collision-free candidate is reachable by either arm "
+                                               "(IK, and its links clear of the scene on the way)";
     return;
   }
   r.grasps.push_back(graspResult(candidates[*sel.chosen], *sel.solution, camera, object, 0));
@@ -186,10 +191,13 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   both.insert(both.end(), right.candidates.begin(), right.candidates.end());
   const CloudCollider scene(collision_model_, cropToGrippers(g.scene, both, gripper()), cfg.collision);
   timer.mark("scene_collider");
+  const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links);
+  timer.mark("arm_collider");
   const SurfacePoints surface = estimateSurface(object, camera.T_base_camera.translation(), cfg.dual.normal_radius);
   timer.mark("surface_normals");
   const DualArmSelection sel = selectDualArm(left.candidates, right.candidates, scene, surface, halfDiagonal(object),
-                                             robot_, gripper().pregraspDistance(), cfg.selection, cfg.dual, !baseline);
+                                             robot_, gripper().pregraspDistance(), cfg.selection, cfg.dual, !baseline,
+                                             &arm_links);
   timer.mark("selection");
 
   const std::pair<const char*, const Sampled*> arms[] = {{"left", &left}, {"right", &right}};

@@ -71,6 +71,9 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   adds("ik-restarts", cfg.selection.ik.max_restarts, "random IK restarts per solve (of the grasp; the pre-grasp starts from it)");
   adds("max-approach-joint-move", cfg.selection.max_approach_joint_move,
        "rad; no joint may move more than this from the pre-grasp to the grasp (same IK branch)");
+  adds("arm-links", cfg.selection.arm_links.enabled, "check the arm's links against the scene along its path (0/1)");
+  adds("arm-link-margin", cfg.selection.arm_links.margin, "m added to the URDF link radii in that check");
+  adds("via-height", cfg.selection.approach.via_height, "m; the arm passes this far above the pre-grasp (0 = no via pose)");
   adds("part-reach", cfg.part_hit.reach, "m; a grasp is on Pt when its centre is this close to a Pt point");
 
   DualArmConfig& u = cfg.dual;

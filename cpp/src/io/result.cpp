@@ -17,15 +17,21 @@ Json toJson(const Result& r) {
     Json joints = Json::object(), pre = Json::object();
     for (const auto& [name, q] : g.joint_positions) joints[name] = q;
     for (const auto& [name, q] : g.pregrasp_joint_positions) pre[name] = q;
-    grasps.push_back({{"arm", g.arm},
-                      {"T_base_grasp", matrix4ToJson(g.T_base_grasp.matrix())},
-                      {"T_camera_grasp", matrix4ToJson(g.T_camera_grasp.matrix())},
-                      {"width", g.width},
-                      {"open_width", g.open_width},
-                      {"energy", g.energy},
-                      {"joint_positions", joints},
-                      {"pregrasp_joint_positions", pre},
-                      {"part", g.part}});
+    Json grasp = {{"arm", g.arm},
+                  {"T_base_grasp", matrix4ToJson(g.T_base_grasp.matrix())},
+                  {"T_camera_grasp", matrix4ToJson(g.T_camera_grasp.matrix())},
+                  {"width", g.width},
+                  {"open_width", g.open_width},
+                  {"energy", g.energy},
+                  {"joint_positions", joints},
+                  {"pregrasp_joint_positions", pre},
+                  {"part", g.part}};
+    if (!g.via_joint_positions.empty()) {
+      Json via = Json::object();
+      for (const auto& [name, q] : g.via_joint_positions) via[name] = q;
+      grasp["via_joint_positions"] = via;
+    }
+    grasps.push_back(grasp);
   }
   Json candidates = Json::object();
   for (const auto& [stage, n] : r.candidates) candidates[stage] = n;

@@ -17,7 +17,8 @@ struct Kept {
 };
 
 Kept pruneArm(Arm arm, const std::vector<Candidate>& candidates, const CloudCollider& scene, const RobotModel& robot,
-              double pregrasp_distance, const SelectionConfig& selection, const DualArmConfig& cfg) {
+              double pregrasp_distance, const SelectionConfig& selection, const DualArmConfig& cfg,
+              const ArmCollider* arm_links) {
   Kept kept;
   ArmFunnel& funnel = kept.funnel;
   std::vector<std::size_t> order;
@@ -33,7 +34,7 @@ Kept pruneArm(Arm arm, const std::vector<Candidate>& candidates, const CloudColl
     ++funnel.collision_free;
     if (static_cast<int>(kept.index.size()) >= cfg.pair_candidates || funnel.ik_tried >= cfg.max_ik_candidates) continue;
     ++funnel.ik_tried;
-    if (auto sol = reachWithArm(robot, ws, arm, candidates[i].T_base_grasp, pregrasp_distance, selection)) {
+    if (auto sol = reachWithArm(robot, ws, arm, candidates[i].T_base_grasp, pregrasp_distance, selection, arm_links)) {
       kept.index.push_back(i);
       kept.solution.push_back(*sol);
     }
@@ -111,13 +112,14 @@ std::optional<PairChoice> widestStablePair(const std::vector<PairCandidate>& lef
 DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::vector<Candidate>& right,
                                const CloudCollider& scene, const SurfacePoints& object, double characteristic_length,
                                const RobotModel& robot, double pregrasp_distance, const SelectionConfig& selection,
-                               const DualArmConfig& cfg, bool widest) {
+                               const DualArmConfig& cfg, bool widest, const ArmCollider* arm_links) {
   // IK dominates the per-arm pruning and the arms are independent: one thread each.
   Kept kept[2];
   const std::vector<Candidate>* side[2] = {&left, &right};
 #pragma omp parallel for num_threads(2) schedule(static, 1)
   for (int a = 0; a < 2; ++a) {
-    kept[a] = pruneArm(a == 0 ? Arm::Left : Arm::Right, *side[a], scene, robot, pregrasp_distance, selection, cfg);
+    kept[a] = pruneArm(a == 0 ? Arm::Left : Arm::Right, *side[a], scene, robot, pregrasp_distance, selection, cfg,
+                       arm_links);
   }
   DualArmSelection out;
   out.left = kept[0].funnel;

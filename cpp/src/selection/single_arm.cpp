@@ -11,7 +11,7 @@ namespace unidiff {
 
 std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorkspace& ws, Arm arm,
                                         const Isometry3& T_base_grasp, double pregrasp_distance,
-                                        const SelectionConfig& cfg) {
+                                        const SelectionConfig& cfg, const ArmCollider* arm_links) {
   const Isometry3 T_pre = T_base_grasp * Isometry3(Eigen::Translation3d(0, 0, -pregrasp_distance));
   IkConfig seeded_only = cfg.ik;
   seeded_only.max_restarts = 0;
@@ -24,30 +24,39 @@ std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorks
     if (!second.solved() || (second.q - first.q).cwiseAbs().maxCoeff() > cfg.max_approach_joint_move) return std::nullopt;
     return std::make_pair(first.q, second.q);
   };
-  ArmJoints q_grasp, q_pre;
+  ApproachPath path;
+  path.start = robot.neutral(arm);
   if (const auto gp = pair(T_base_grasp, T_pre)) {
-    std::tie(q_grasp, q_pre) = *gp;
+    std::tie(path.grasp, path.pregrasp) = *gp;
   } else if (const auto pg = pair(T_pre, T_base_grasp)) {  // the grasp's branch did not reach back: start at the pre-grasp
-    std::tie(q_pre, q_grasp) = *pg;
+    std::tie(path.pregrasp, path.grasp) = *pg;
   } else {
     return std::nullopt;
   }
-  const double margin = std::min(jointLimitMargin(robot, arm, q_grasp), jointLimitMargin(robot, arm, q_pre));
-  return ArmSolution{arm, q_pre, q_grasp, margin};
+  path.via = solveVia(robot, ws, arm, T_pre, path.pregrasp, cfg.approach, cfg.ik);
+  if (arm_links) {
+    const bool clear = walkPath(path, cfg.approach, [&](const ArmJoints& q, bool final_leg) {
+      return !arm_links->hit(arm, q, final_leg);
+    });
+    if (!clear) return std::nullopt;
+  }
+  const double margin = std::min(jointLimitMargin(robot, arm, path.grasp), jointLimitMargin(robot, arm, path.pregrasp));
+  return ArmSolution{arm, path.pregrasp, path.grasp, path.via ? *path.via : path.pregrasp, margin};
 }
 
 std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspace& ws, const Isometry3& T_base_grasp,
-                                      double pregrasp_distance, const SelectionConfig& cfg) {
+                                      double pregrasp_distance, const SelectionConfig& cfg, const ArmCollider* arm_links) {
   std::optional<ArmSolution> best;
   for (Arm arm : {Arm::Left, Arm::Right}) {
-    const auto sol = reachWithArm(robot, ws, arm, T_base_grasp, pregrasp_distance, cfg);
+    const auto sol = reachWithArm(robot, ws, arm, T_base_grasp, pregrasp_distance, cfg, arm_links);
     if (sol && (!best || sol->margin > best->margin)) best = sol;
   }
   return best;
 }
 
 SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, const CloudCollider& scene,
-                                   const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg) {
+                                   const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg,
+                                   const ArmCollider* arm_links) {
   SingleArmSelection out;
   std::vector<std::size_t> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
@@ -61,7 +70,7 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
   for (std::size_t i : clear) {
     if (out.ik_tried >= cfg.max_ik_candidates) break;
     ++out.ik_tried;
-    if (auto sol = reachGrasp(robot, ws, candidates[i].T_base_grasp, pregrasp_distance, cfg)) {
+    if (auto sol = reachGrasp(robot, ws, candidates[i].T_base_grasp, pregrasp_distance, cfg, arm_links)) {
       out.chosen = i;
       out.solution = sol;
       break;

@@ -149,25 +149,26 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
   };
 
   std::vector<ArmMove> to_via, to_pregrasp, approach, hold_still;
+  bool via_phase = cfg.via_height > 0;
   for (const ArmGrasp& g : plan.grasps) {
-    ArmJoints start = robot_.neutral(g.arm);
-    if (cfg.via_height > 0) {
+    const ArmJoints start = robot_.neutral(g.arm);
+    ArmJoints via = start;  // no via pose: wait, then go straight to the pre-grasp
+    if (g.via) {            // the planner's, along whose path it checked the arm
+      via = *g.via;
+      via_phase = true;
+    } else if (cfg.via_height > 0) {
       bool solved = true;
-      const ArmJoints via = raised(g, g.T_base_grasp * Isometry3(Eigen::Translation3d(0, 0, -gripper_.pregraspDistance())),
-                                   cfg.via_height, g.pregrasp, solved);
-      if (solved) {
-        to_via.push_back({start, via});
-        start = via;
-      } else {
-        to_via.push_back({start, start});  // no via pose: wait, then go straight to the pre-grasp
-      }
+      const ArmJoints q = raised(g, g.T_base_grasp * Isometry3(Eigen::Translation3d(0, 0, -gripper_.pregraspDistance())),
+                                 cfg.via_height, g.pregrasp, solved);
+      if (solved) via = q;
       out.via_ik_solved = out.via_ik_solved && solved;
     }
-    to_pregrasp.push_back({start, g.pregrasp});
+    to_via.push_back({start, via});
+    to_pregrasp.push_back({via, g.pregrasp});
     approach.push_back({g.pregrasp, g.grasp});
     hold_still.push_back({g.grasp, g.grasp});
   }
-  if (cfg.via_height > 0) phase("via", cfg.via_duration, to_via, openAt, false);
+  if (via_phase) phase("via", cfg.via_duration, to_via, openAt, false);
   phase("pregrasp", cfg.pregrasp_duration, to_pregrasp, openAt, false);
   phase("approach", cfg.approach_duration, approach, openAt, false);
   for (const ArmGrasp& g : plan.grasps) {

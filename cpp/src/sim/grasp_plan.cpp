@@ -50,6 +50,7 @@ GraspPlan graspPlanFromJson(const Json& result, const RobotModel& robot, const s
     if (!(a.width > 0 && a.open_width >= a.width)) throw InputError(where, "need 0 < width <= open_width");
     a.grasp = jointsFromJson(g, "joint_positions", robot, a.arm, where);
     a.pregrasp = jointsFromJson(g, "pregrasp_joint_positions", robot, a.arm, where);
+    if (g.contains("via_joint_positions")) a.via = jointsFromJson(g, "via_joint_positions", robot, a.arm, where);
     plan.grasps.push_back(a);
   }
   return plan;

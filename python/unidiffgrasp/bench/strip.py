@@ -2,8 +2,9 @@
 
 ``unidiff_sim --frames DIR`` writes a scene-camera PNG every 0.1 s; this
 picks ``--count`` of them evenly from the first to the last, crops a square
-of ``--crop`` pixels centred on where the camera sees the target object
-(its ground-truth mesh, from the scene folder), scales each to ``--size``
+of ``--crop`` pixels around where the camera sees the target object (its
+ground-truth mesh, from the scene folder; the object a quarter of the way up
+from the bottom, so that the lift stays in view), scales each to ``--size``
 and writes them side by side.
 
     build/unidiff_sim --scene demo/mug --result demo/mug/result.json --frames /tmp/frames
@@ -42,7 +43,7 @@ def make_strip(frames: list[Path], centre: tuple[int, int], count: int, crop: in
             raise OSError(f"{f}: not an image")
         h, w = img.shape[:2]
         u0 = int(np.clip(centre[0] - crop // 2, 0, max(0, w - crop)))
-        v0 = int(np.clip(centre[1] - crop // 2, 0, max(0, h - crop)))
+        v0 = int(np.clip(centre[1] - 3 * crop // 4, 0, max(0, h - crop)))
         tiles.append(cv2.resize(img[v0 : v0 + crop, u0 : u0 + crop], (size, size), interpolation=cv2.INTER_AREA))
     return np.hstack(tiles)
 

@@ -23,6 +23,7 @@ struct GraspResult {
   double energy = 0;
   std::vector<std::pair<std::string, double>> joint_positions;  ///< rad, by joint name, at the grasp
   std::vector<std::pair<std::string, double>> pregrasp_joint_positions;  ///< rad, at the pre-grasp
+  std::vector<std::pair<std::string, double>> via_joint_positions;  ///< rad, at the via pose; empty: none
   int part = 0;                   ///< index of the target region
 };
 

@@ -97,6 +97,6 @@ struct DualArmSelection {
 DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::vector<Candidate>& right,
                                const CloudCollider& scene, const SurfacePoints& object, double characteristic_length,
                                const RobotModel& robot, double pregrasp_distance, const SelectionConfig& selection,
-                               const DualArmConfig& cfg, bool widest = true);
+                               const DualArmConfig& cfg, bool widest = true, const ArmCollider* arm_links = nullptr);
 
 }  // namespace unidiff

@@ -3,12 +3,15 @@
 // those whose open gripper collides with the scene cloud (table and other
 // objects included), then, in order of increasing E(H, 0, P), the first one
 // that an arm reaches (IK at the grasp and at the pre-grasp, backed off along
-// -z; both arms tried, the one with the larger joint-limit margin kept).
+// -z, on one IK branch, with the arm's links clear of the scene on the way;
+// both arms tried, the one with the larger joint-limit margin kept).
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "unidiff/collision/arm_collider.hpp"
 #include "unidiff/collision/cloud_collider.hpp"
+#include "unidiff/robot/approach_path.hpp"
 #include "unidiff/robot/inverse_kinematics.hpp"
 #include "unidiff/robot/kinematics.hpp"
 #include "unidiff/robot/robot_model.hpp"
@@ -27,6 +30,8 @@ struct SelectionConfig {
   /// another IK branch (a wrist turned by pi) sweeps the gripper through the
   /// scene or the arm itself instead of moving it 0.10 m along its axis.
   double max_approach_joint_move = 0.8;
+  ApproachConfig approach;      ///< the via pose and the sampling of the arm's path
+  ArmColliderConfig arm_links;  ///< the arm's links against the scene along that path
   /// Per solve. Restarts, not CPU time, bound it, so that the same inputs
   /// give the same plan on any machine and under any load (a sanitizer
   /// build included); an unreachable pose costs its 30 restarts, about 5 ms.
@@ -46,6 +51,7 @@ struct Candidate {
 struct ArmSolution {
   Arm arm = Arm::Left;
   ArmJoints q_pregrasp = ArmJoints::Zero(), q_grasp = ArmJoints::Zero();
+  ArmJoints q_via = ArmJoints::Zero();  ///< the via pose above the pre-grasp; = q_pregrasp when there is none
   double margin = 0;  ///< joint-limit margin at the grasp (jointLimitMargin)
 };
 
@@ -54,15 +60,19 @@ struct ArmSolution {
 /// cfg.max_approach_joint_move between them. The grasp is solved (with
 /// restarts) and the pre-grasp by the one attempt seeded there (restarts may
 /// land on another branch); when that fails, the other way round. nullopt
-/// when neither order gives such a pair.
+/// when neither order gives such a pair. With `arm_links`, also nullopt when
+/// a link of the arm meets the scene on the path neutral -> via -> pre-grasp
+/// -> grasp (ApproachPath; the hand and gripper base are left out on the
+/// last leg, where the gripper check at the grasp covers them).
 std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorkspace& ws, Arm arm,
                                         const Isometry3& T_base_grasp, double pregrasp_distance,
-                                        const SelectionConfig& cfg);
+                                        const SelectionConfig& cfg, const ArmCollider* arm_links = nullptr);
 
 /// The arm that reaches both the grasp and its pre-grasp with the larger
 /// joint-limit margin; nullopt when neither does.
 std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspace& ws, const Isometry3& T_base_grasp,
-                                      double pregrasp_distance, const SelectionConfig& cfg);
+                                      double pregrasp_distance, const SelectionConfig& cfg,
+                                      const ArmCollider* arm_links = nullptr);
 
 struct SingleArmSelection {
   std::optional<std::size_t> chosen;   ///< index into the candidates
@@ -72,7 +82,8 @@ struct SingleArmSelection {
 };
 
 SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, const CloudCollider& scene,
-                                   const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg);
+                                   const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg,
+                                   const ArmCollider* arm_links = nullptr);
 
 /// The extent (m) along the grasp y axis of the `points` (base frame) in the
 /// closing region of the open gripper (between the pads, within their length

@@ -3,6 +3,7 @@
 // pre-grasp joints and the gripper openings. Single mode executes grasps[0];
 // dual mode grasps[0] (left) and grasps[1] (right) together.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ struct ArmGrasp {
   double open_width = 0;  ///< opening the gripper approaches with (m)
   ArmJoints grasp = ArmJoints::Zero();     ///< joints at the grasp (rad, chain order)
   ArmJoints pregrasp = ArmJoints::Zero();  ///< joints at the pre-grasp
+  std::optional<ArmJoints> via;            ///< joints at the planner's via pose (absent: the simulator finds one)
 };
 
 struct GraspPlan {

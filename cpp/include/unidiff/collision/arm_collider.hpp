@@ -1,0 +1,63 @@
+#pragma once
+// An arm's links against the scene cloud, along the path the robot will
+// move: the URDF's collision cylinders of the arm chain (shoulders to
+// gripper base) as capsules, each point of the scene cloud within a capsule
+// (plus a margin) a hit. The planner checks the gripper at the grasp; this
+// checks the rest of the arm at every joint configuration on the way there,
+// so that an elbow sweeping through the target or a distractor is found
+// before the robot moves.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "unidiff/robot/robot_model.hpp"
+
+namespace unidiff {
+
+struct ArmColliderConfig {
+  bool enabled = true;
+  double margin = 0.005;   ///< m added to every link radius
+  int allowed_points = 3;  ///< scene points inside the links still counted as free (flying pixels)
+};
+
+/// One link's collision capsule, placed (base frame).
+struct LinkCapsule {
+  std::string link;
+  Eigen::Vector3d a, b;  ///< axis end points (m)
+  double radius = 0;     ///< m, margin included
+  bool beyond_wrist = false;  ///< the hand and the gripper base
+};
+
+class ArmCollider {
+ public:
+  /// The scene cloud in the base frame (NaN points are skipped; it is copied).
+  ArmCollider(const RobotModel& robot, const pcl::PointCloud<pcl::PointXYZ>& scene_base, const ArmColliderConfig& cfg);
+
+  /// The first link of `arm` at `q` that holds more than allowed_points scene
+  /// points; nullopt when none does. With `up_to_wrist`, the hand and gripper
+  /// base are left out (the final approach, where the gripper check at the
+  /// grasp covers them and the object is meant to be near).
+  std::optional<std::string> hit(Arm arm, const ArmJoints& q, bool up_to_wrist = false) const;
+
+  /// Every link capsule of `arm` at `q`, shoulder first.
+  std::vector<LinkCapsule> capsules(Arm arm, const ArmJoints& q) const;
+
+ private:
+  struct Capsule {
+    std::size_t segment = 0;  ///< index into the chain's segments (the link frame after it)
+    LinkCapsule local;        ///< in that link's frame
+  };
+  const RobotModel& robot_;
+  ArmColliderConfig cfg_;
+  std::vector<Capsule> capsules_[2];
+  pcl::PointCloud<pcl::PointXYZ>::Ptr points_;
+  std::shared_ptr<pcl::KdTreeFLANN<pcl::PointXYZ>> tree_;
+};
+
+}  // namespace unidiff

@@ -1,0 +1,117 @@
+#include "unidiff/collision/arm_collider.hpp"
+
+#include <cmath>
+
+#include <kdl/chain.hpp>
+#include <urdf_model/model.h>
+
+
+namespace unidiff {
+
+namespace {
+
+std::size_t index(Arm arm) { return arm == Arm::Left ? 0 : 1; }
+
+Isometry3 poseOf(const urdf::Pose& p) {
+  double x, y, z, w;
+  p.rotation.getQuaternion(x, y, z, w);
+  Isometry3 T = Isometry3::Identity();
+  T.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return T;
+}
+
+Isometry3 poseOf(const KDL::Frame& f) {
+  Isometry3 T = Isometry3::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) T.linear()(r, c) = f.M(r, c);
+    T.translation()(r) = f.p(r);
+  }
+  return T;
+}
+
+/// Distance from p to the segment [a, b].
+double segmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+}  // namespace
+
+ArmCollider::ArmCollider(const RobotModel& robot, const pcl::PointCloud<pcl::PointXYZ>& scene_base,
+                         const ArmColliderConfig& cfg)
+    : robot_(robot), cfg_(cfg), points_(new pcl::PointCloud<pcl::PointXYZ>) {
+  for (Arm arm : {Arm::Left, Arm::Right}) {
+    const KDL::Chain& chain = robot.chain(arm);
+    bool beyond_wrist = false;
+    for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
+      const std::string& name = chain.getSegment(s).getName();
+      if (name.size() >= 5 && name.compare(name.size() - 5, 5, "_hand") == 0) beyond_wrist = true;
+      const urdf::LinkConstSharedPtr link = robot.urdf().getLink(name);
+      if (!link) continue;
+      for (const urdf::CollisionSharedPtr& c : link->collision_array) {
+        if (!c || !c->geometry || c->geometry->type != urdf::Geometry::CYLINDER) continue;
+        const auto* cyl = static_cast<const urdf::Cylinder*>(c->geometry.get());
+        const Isometry3 T = poseOf(c->origin);
+        const Eigen::Vector3d half = T.linear() * Eigen::Vector3d(0, 0, cyl->length / 2);
+        capsules_[index(arm)].push_back(
+            {s, {name, T.translation() - half, T.translation() + half, cyl->radius + cfg.margin, beyond_wrist}});
+      }
+    }
+  }
+  for (const pcl::PointXYZ& p : scene_base.points) {
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) points_->push_back(p);
+  }
+  if (!points_->empty()) {
+    tree_ = std::make_shared<pcl::KdTreeFLANN<pcl::PointXYZ>>();
+    tree_->setInputCloud(points_);
+  }
+}
+
+std::vector<LinkCapsule> ArmCollider::capsules(Arm arm, const ArmJoints& q) const {
+  const KDL::Chain& chain = robot_.chain(arm);
+  // Frame of every segment's tip in the base frame, joints in chain order.
+  std::vector<Isometry3> frames(chain.getNrOfSegments());
+  KDL::Frame F = KDL::Frame::Identity();
+  int j = 0;
+  for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
+    const KDL::Segment& seg = chain.getSegment(s);
+    const bool moves = seg.getJoint().getType() != KDL::Joint::None;
+    F = F * seg.pose(moves ? q[j] : 0.0);
+    if (moves) ++j;
+    frames[s] = poseOf(F);
+  }
+  std::vector<LinkCapsule> out;
+  for (const Capsule& c : capsules_[index(arm)]) {
+    LinkCapsule placed = c.local;
+    placed.a = frames[c.segment] * c.local.a;
+    placed.b = frames[c.segment] * c.local.b;
+    out.push_back(placed);
+  }
+  return out;
+}
+
+std::optional<std::string> ArmCollider::hit(Arm arm, const ArmJoints& q, bool up_to_wrist) const {
+  if (!cfg_.enabled || !tree_) return std::nullopt;
+  std::vector<int> found;
+  std::vector<float> d2;
+  for (const LinkCapsule& c : capsules(arm, q)) {
+    if (up_to_wrist && c.beyond_wrist) continue;
+    const Eigen::Vector3d mid = (c.a + c.b) / 2;
+    const pcl::PointXYZ centre(static_cast<float>(mid.x()), static_cast<float>(mid.y()), static_cast<float>(mid.z()));
+    const double reach = (c.b - c.a).norm() / 2 + c.radius;
+    if (tree_->radiusSearch(centre, reach, found, d2) <= cfg_.allowed_points) continue;
+    int inside = 0;
+    for (int i : found) {
+      const pcl::PointXYZ& p = points_->points[static_cast<std::size_t>(i)];
+      if (segmentDistance(Eigen::Vector3d(p.x, p.y, p.z), c.a, c.b) <= c.radius && ++inside > cfg_.allowed_points) {
+        return c.link;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace unidiff

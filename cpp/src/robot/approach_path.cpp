@@ -1,0 +1,37 @@
+#include "unidiff/robot/approach_path.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace unidiff {
+
+std::optional<ArmJoints> solveVia(const RobotModel& robot, KinematicsWorkspace& ws, Arm arm,
+                                  const Isometry3& T_base_pregrasp, const ArmJoints& q_pregrasp,
+                                  const ApproachConfig& cfg, const IkConfig& ik) {
+  if (!(cfg.via_height > 0)) return std::nullopt;
+  Isometry3 T = T_base_pregrasp;
+  T.translation().z() += cfg.via_height;
+  IkConfig seeded_only = ik;
+  seeded_only.max_restarts = 0;
+  const IkResult r = solveIk(robot, ws, arm, T, seeded_only, &q_pregrasp);
+  if (!r.solved() || (r.q - q_pregrasp).cwiseAbs().maxCoeff() > cfg.max_joint_move) return std::nullopt;
+  return r.q;
+}
+
+bool walkPath(const ApproachPath& path, const ApproachConfig& cfg,
+              const std::function<bool(const ArmJoints&, bool final_leg)>& visit) {
+  auto leg = [&](const ArmJoints& from, const ArmJoints& to, bool final_leg, bool include_start) {
+    const double span = (to - from).cwiseAbs().maxCoeff();
+    const int n = std::max(1, static_cast<int>(std::ceil(span / std::max(cfg.sample_step, 1e-6))));
+    for (int i = include_start ? 0 : 1; i <= n; ++i) {
+      if (!visit(from + (static_cast<double>(i) / n) * (to - from), final_leg)) return false;
+    }
+    return true;
+  };
+  const ArmJoints& before_pre = path.via ? *path.via : path.start;
+  if (path.via && !leg(path.start, *path.via, false, true)) return false;
+  if (!leg(before_pre, path.pregrasp, false, !path.via)) return false;
+  return leg(path.pregrasp, path.grasp, true, false);
+}
+
+}  // namespace unidiff
