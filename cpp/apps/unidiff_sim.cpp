@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
         for (const std::string& c : o.approach_contacts) touching += (touching.empty() ? "" : ", ") + c;
         std::printf("  touching after the approach: %s\n", touching.c_str());
       }
-      std::printf("  other objects moved by up to %.3f m\n", o.others_moved);
+      std::printf("  the target moved %.3f m before the fingers closed; other objects moved by up to %.3f m\n",
+                  o.target_moved_in_approach, o.others_moved);
       std::printf("  target %.3f kg, %zu convex hulls; %.2f s simulated in %ld steps, %.2f s wall (%.2f s with set-up)\n",
                   o.target_mass, o.target_hulls, o.sim_seconds, o.steps, o.wall_seconds,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

@@ -15,6 +15,8 @@ def test_each_trial_gets_the_first_cause_that_applies():
     assert outcome(ok, _sim(success=True, approach_position_error=0.05)) == "lifted and held"
     assert outcome(ok, _sim(approach_position_error=0.02, lost_in="close")) == "arm stopped short"
     assert outcome(ok, _sim(approach_position_error=0.005, lost_in="close")) == "closed on nothing"
+    assert outcome(ok, _sim(target_moved_in_approach=0.047, lost_in="close")) == "pushed away"
+    assert outcome(ok, _sim(target_moved_in_approach=0.004, lost_in="close")) == "closed on nothing"
     assert outcome(ok, _sim(lost_in="lift")) == "slipped"
     assert outcome(ok, _sim()) == "slipped"  # held on but did not rise 10 cm
 

@@ -48,7 +48,7 @@ int runGroundingBenchmark(const std::filesystem::path& task_file, int runs, std:
       if (use_object_mask == false && !task.object_mask) continue;
       StageTimer t;
       const SceneScan scan = readScene({task.scene, task.rgb, task.depth_unit_m}, camera);
-      t.mark("read_ply");
+      t.mark("read_scene");
       GroundingInputs in;
       in.scene_camera = &scan.cloud;
       in.scene_name = task.scene.string();

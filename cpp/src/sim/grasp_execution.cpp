@@ -42,6 +42,7 @@ Json toJson(const SimOutcome& o) {
           {"lift_ik_solved", o.lift_ik_solved},
           {"via_ik_solved", o.via_ik_solved},
           {"others_moved", o.others_moved},
+          {"target_moved_in_approach", o.target_moved_in_approach},
           {"target_mass", o.target_mass},
           {"target_hulls", o.target_hulls},
           {"sim_seconds", o.sim_seconds},
@@ -131,7 +132,8 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
   // ---- settle at neutral with the grippers at their approach opening
   for (const ArmGrasp& g : plan.grasps) baxter_->resetGripper(g.arm, g.open_width);
   for (long i = std::lround(cfg.settle_duration / cfg.time_step); i > 0; --i) advance();
-  const double start_z = target->getCenterOfMassPosition().z();
+  const btVector3 target_start = target->getCenterOfMassPosition();
+  const double start_z = target_start.z();
   std::vector<btVector3> others_start;
   for (const auto& o : bodies_->objects()) others_start.push_back(o.body->getCenterOfMassPosition());
 
@@ -177,6 +179,7 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
     out.approach_joint_error = std::max(out.approach_joint_error, (baxter_->armJoints(g.arm) - g.grasp).cwiseAbs().maxCoeff());
   }
   out.approach_contacts = robotContacts(cfg.contact_distance);
+  out.target_moved_in_approach = static_cast<double>((target->getCenterOfMassPosition() - target_start).length());
   // Close along a minimum-jerk ramp to fully closed: the object, not the
   // target, stops the fingers, which then squeeze with their force limit.
   phase("close", cfg.close_duration, hold_still,

@@ -9,6 +9,9 @@ outcome, in this order:
 * lifted and held: the simulator's success;
 * arm stopped short: the grasp frame ended the approach more than 1 cm
   from the plan, with what the robot touched there (``approach_contacts``);
+* pushed away: the arm got there, but the target had moved more than 1 cm
+  before the fingers closed (``target_moved_in_approach``: the gripper or an
+  arm pushed it on the way);
 * closed on nothing: no finger touched the object after the close;
 * slipped: the object left a finger during the lift or the hold, or did
   not rise far enough.
@@ -25,7 +28,8 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 SHORT_M = 0.01  # approach error that counts as an arm stopped short
-OUTCOMES = ("no grasp", "lifted and held", "arm stopped short", "closed on nothing", "slipped")
+PUSHED_M = 0.01  # target displacement before the close that counts as pushed away
+OUTCOMES = ("no grasp", "lifted and held", "arm stopped short", "pushed away", "closed on nothing", "slipped")
 
 
 def outcome(result: dict, sim: dict | None) -> str:
@@ -35,6 +39,8 @@ def outcome(result: dict, sim: dict | None) -> str:
         return "lifted and held"
     if sim["approach_position_error"] > SHORT_M:
         return "arm stopped short"
+    if sim.get("target_moved_in_approach", 0.0) > PUSHED_M:
+        return "pushed away"
     if sim.get("lost_in") == "close":
         return "closed on nothing"
     return "slipped"

@@ -56,8 +56,9 @@ struct SimOutcome {
   bool via_ik_solved = true;       ///< the via pose above the pre-grasp was solved (else the arm went straight)
   /// Largest displacement of another object's centre of mass (m): what the
   /// arms knocked on the way (the planner checks the gripper at the grasp
-  /// pose only, not the arm's links or the approach).
+  /// pose and the arm's links on the path, not the gripper on the way).
   double others_moved = 0;
+  double target_moved_in_approach = 0;  ///< m the target's centre of mass moved before the fingers closed
   double target_mass = 0;          ///< kg
   std::size_t target_hulls = 0;    ///< convex pieces of the target's shape
   double sim_seconds = 0;          ///< simulated time (s)
