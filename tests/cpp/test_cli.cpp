@@ -169,6 +169,15 @@ TEST_F(Cli, CorruptPly) {
   expectInputError(grasp({"--task", (dir / "task.json").string()}), "scene.ply", "corrupt");
 }
 
+TEST_F(Cli, DepthImageSceneOfTheWrongKind) {
+  cv::imwrite((dir / "depth8.png").string(), cv::Mat1b(halfScene().camera.height, halfScene().camera.width, std::uint8_t(90)));
+  expectInputError(grasp({"--task", (dir / "task.json").string(), "--scene", (dir / "depth8.png").string()}), "depth8.png",
+                   "16-bit single-channel");
+  cv::imwrite((dir / "depth16.png").string(), cv::Mat1w(10, 10, std::uint16_t(900)));
+  expectInputError(grasp({"--task", (dir / "task.json").string(), "--scene", (dir / "depth16.png").string()}),
+                   "depth16.png", "but the camera is");
+}
+
 TEST_F(Cli, NotAPly) {
   writeText("scene.ply", "this is not a point cloud\n");
   expectInputError(grasp({"--task", (dir / "task.json").string()}), "scene.ply", "not a PLY");

@@ -15,6 +15,7 @@
 #include "unidiff/collision/mesh_collider.hpp"
 #include "unidiff/common/error.hpp"
 #include "unidiff/robot/gripper.hpp"
+#include "unidiff/robot/kinematics.hpp"
 #include "unidiff/robot/robot_model.hpp"
 #include "unidiff/selection/single_arm.hpp"
 
@@ -588,4 +589,27 @@ TEST(ArmCollider, ReachRejectsAGraspWhoseArmPathCrossesAnObstacle) {
   const ArmCollider blocked(robot, cloud, cfg.arm_links);
   EXPECT_FALSE(reachWithArm(robot, ws, Arm::Left, T, 0.10, cfg, &blocked));
   EXPECT_TRUE(reachWithArm(robot, ws, Arm::Left, T, 0.10, cfg));  // without the check it still reaches
+}
+
+TEST(ArmCollider, TheOpenGripperCountsOnTheWayToThePreGraspButNotOnTheFinalApproach) {
+  const RobotModel robot = RobotModel::loadDefault();
+  const GripperModel gripper = GripperModel::loadDefault();
+  KinematicsWorkspace ws(robot);
+  const ArmJoints q = robot.neutral(Arm::Right);
+  const Isometry3 T = forwardKinematics(robot, ws, Arm::Right, q);
+  // A blob where the +y finger's pad is, at the open width.
+  const GripperBox* pad = nullptr;
+  for (const GripperBox& b : gripper.boxes())
+    if (b.name == "pad" && b.side == 1) pad = &b;
+  ASSERT_NE(pad, nullptr);
+  pcl::PointCloud<pcl::PointXYZ> cloud = tableTop();
+  const Eigen::Vector3d at = T * gripper.T_grasp_box(*pad, gripper.widthMax()).translation();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.002, 0.002);
+  for (int i = 0; i < 20; ++i) cloud.push_back(pcl::PointXYZ(float(at.x() + u(rng)), float(at.y() + u(rng)), float(at.z() + u(rng))));
+  const ArmColliderConfig cfg;
+  const ArmCollider with_gripper(robot, cloud, cfg, &gripper);
+  EXPECT_EQ(with_gripper.hit(Arm::Right, q).value_or(""), "gripper pad");
+  EXPECT_FALSE(with_gripper.hit(Arm::Right, q, /*up_to_wrist=*/true));  // the final approach: the grasp check's job
+  EXPECT_FALSE(ArmCollider(robot, cloud, cfg).hit(Arm::Right, q));       // links only: the blob is between the fingers' links
 }

@@ -144,7 +144,7 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   const std::vector<Candidate>& candidates = s.candidates;
   const CloudCollider scene(collision_model_, cropToGrippers(g.scene, candidates, gripper()), cfg.collision);
   timer.mark("scene_collider");
-  const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links);
+  const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links, &gripper());
   timer.mark("arm_collider");
   const SingleArmSelection sel =
       selectSingleArm(candidates, scene, robot_, gripper().pregraspDistance(), cfg.selection, &arm_links);
@@ -191,7 +191,7 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   both.insert(both.end(), right.candidates.begin(), right.candidates.end());
   const CloudCollider scene(collision_model_, cropToGrippers(g.scene, both, gripper()), cfg.collision);
   timer.mark("scene_collider");
-  const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links);
+  const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links, &gripper());
   timer.mark("arm_collider");
   const SurfacePoints surface = estimateSurface(object, camera.T_base_camera.translation(), cfg.dual.normal_radius);
   timer.mark("surface_normals");

@@ -41,8 +41,8 @@ double segmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const
 }  // namespace
 
 ArmCollider::ArmCollider(const RobotModel& robot, const pcl::PointCloud<pcl::PointXYZ>& scene_base,
-                         const ArmColliderConfig& cfg)
-    : robot_(robot), cfg_(cfg), points_(new pcl::PointCloud<pcl::PointXYZ>) {
+                         const ArmColliderConfig& cfg, const GripperModel* gripper)
+    : robot_(robot), gripper_(gripper), cfg_(cfg), points_(new pcl::PointCloud<pcl::PointXYZ>) {
   for (Arm arm : {Arm::Left, Arm::Right}) {
     const KDL::Chain& chain = robot.chain(arm);
     bool beyond_wrist = false;
@@ -70,7 +70,9 @@ ArmCollider::ArmCollider(const RobotModel& robot, const pcl::PointCloud<pcl::Poi
   }
 }
 
-std::vector<LinkCapsule> ArmCollider::capsules(Arm arm, const ArmJoints& q) const {
+std::vector<LinkCapsule> ArmCollider::capsules(Arm arm, const ArmJoints& q) const { return place(arm, q, nullptr); }
+
+std::vector<LinkCapsule> ArmCollider::place(Arm arm, const ArmJoints& q, Isometry3* T_base_grasp) const {
   const KDL::Chain& chain = robot_.chain(arm);
   // Frame of every segment's tip in the base frame, joints in chain order.
   std::vector<Isometry3> frames(chain.getNrOfSegments());
@@ -90,14 +92,42 @@ std::vector<LinkCapsule> ArmCollider::capsules(Arm arm, const ArmJoints& q) cons
     placed.b = frames[c.segment] * c.local.b;
     out.push_back(placed);
   }
+  if (T_base_grasp) *T_base_grasp = frames.back();
   return out;
+}
+
+std::optional<std::string> ArmCollider::gripperHit(const Isometry3& T_base_grasp) const {
+  std::vector<int> found;
+  std::vector<float> d2;
+  for (const GripperBox& b : gripper_->boxes()) {
+    const Isometry3 T = T_base_grasp * gripper_->T_grasp_box(b, gripper_->widthMax());
+    const Eigen::Vector3d half = b.size / 2 + Eigen::Vector3d::Constant(cfg_.margin);
+    const Eigen::Vector3d c = T.translation();
+    if (tree_->radiusSearch(pcl::PointXYZ(static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())),
+                            half.norm(), found, d2) <= cfg_.allowed_points) {
+      continue;
+    }
+    const Isometry3 T_box_base = T.inverse();
+    int inside = 0;
+    for (int i : found) {
+      const pcl::PointXYZ& p = points_->points[static_cast<std::size_t>(i)];
+      const Eigen::Vector3d local = T_box_base * Eigen::Vector3d(p.x, p.y, p.z);
+      if ((local.cwiseAbs().array() <= half.array()).all() && ++inside > cfg_.allowed_points) return "gripper " + b.name;
+    }
+  }
+  return std::nullopt;
 }
 
 std::optional<std::string> ArmCollider::hit(Arm arm, const ArmJoints& q, bool up_to_wrist) const {
   if (!cfg_.enabled || !tree_) return std::nullopt;
   std::vector<int> found;
   std::vector<float> d2;
-  for (const LinkCapsule& c : capsules(arm, q)) {
+  Isometry3 T_base_grasp = Isometry3::Identity();
+  const std::vector<LinkCapsule> links = place(arm, q, &T_base_grasp);
+  if (gripper_ && !up_to_wrist) {
+    if (auto g = gripperHit(T_base_grasp)) return g;
+  }
+  for (const LinkCapsule& c : links) {
     if (up_to_wrist && c.beyond_wrist) continue;
     const Eigen::Vector3d mid = (c.a + c.b) / 2;
     const pcl::PointXYZ centre(static_cast<float>(mid.x()), static_cast<float>(mid.y()), static_cast<float>(mid.z()));

@@ -1,11 +1,12 @@
 #pragma once
 // An arm's links against the scene cloud, along the path the robot will
 // move: the URDF's collision cylinders of the arm chain (shoulders to
-// gripper base) as capsules, each point of the scene cloud within a capsule
-// (plus a margin) a hit. The planner checks the gripper at the grasp; this
-// checks the rest of the arm at every joint configuration on the way there,
-// so that an elbow sweeping through the target or a distractor is found
-// before the robot moves.
+// gripper base) as capsules, and the open gripper's boxes, each point of the
+// scene cloud within one (plus a margin) a hit. The planner checks the
+// gripper at the grasp; this checks the arm, and the gripper on its way to
+// the pre-grasp, at every joint configuration on the way there, so that an
+// elbow sweeping through the target or a distractor, or fingers coming down
+// onto a pot's rim, are found before the robot moves.
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "unidiff/robot/gripper.hpp"
 #include "unidiff/robot/robot_model.hpp"
 
 namespace unidiff {
@@ -36,13 +38,16 @@ struct LinkCapsule {
 
 class ArmCollider {
  public:
-  /// The scene cloud in the base frame (NaN points are skipped; it is copied).
-  ArmCollider(const RobotModel& robot, const pcl::PointCloud<pcl::PointXYZ>& scene_base, const ArmColliderConfig& cfg);
+  /// The scene cloud in the base frame (NaN points are skipped; it is
+  /// copied). With `gripper`, its boxes at the open width are checked too.
+  ArmCollider(const RobotModel& robot, const pcl::PointCloud<pcl::PointXYZ>& scene_base, const ArmColliderConfig& cfg,
+              const GripperModel* gripper = nullptr);
 
-  /// The first link of `arm` at `q` that holds more than allowed_points scene
-  /// points; nullopt when none does. With `up_to_wrist`, the hand and gripper
-  /// base are left out (the final approach, where the gripper check at the
-  /// grasp covers them and the object is meant to be near).
+  /// The first link (or "gripper <box>") of `arm` at `q` that holds more than
+  /// allowed_points scene points; nullopt when none does. With `up_to_wrist`,
+  /// the hand, the gripper base and the gripper are left out (the final
+  /// approach, where the gripper check at the grasp covers them and the
+  /// object is meant to be near).
   std::optional<std::string> hit(Arm arm, const ArmJoints& q, bool up_to_wrist = false) const;
 
   /// Every link capsule of `arm` at `q`, shoulder first.
@@ -53,7 +58,12 @@ class ArmCollider {
     std::size_t segment = 0;  ///< index into the chain's segments (the link frame after it)
     LinkCapsule local;        ///< in that link's frame
   };
+  /// The grasp frame (the chain's end) and the capsules at `q`.
+  std::vector<LinkCapsule> place(Arm arm, const ArmJoints& q, Isometry3* T_base_grasp) const;
+  std::optional<std::string> gripperHit(const Isometry3& T_base_grasp) const;
+
   const RobotModel& robot_;
+  const GripperModel* gripper_ = nullptr;
   ArmColliderConfig cfg_;
   std::vector<Capsule> capsules_[2];
   pcl::PointCloud<pcl::PointXYZ>::Ptr points_;
