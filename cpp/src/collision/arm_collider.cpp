@@ -12,15 +12,6 @@ namespace {
 
 std::size_t index(Arm arm) { return arm == Arm::Left ? 0 : 1; }
 
-Isometry3 poseOf(const urdf::Pose& p) {
-  double x, y, z, w;
-  p.rotation.getQuaternion(x, y, z, w);
-  Isometry3 T = Isometry3::Identity();
-  T.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  return T;
-}
-
 Isometry3 poseOf(const KDL::Frame& f) {
   Isometry3 T = Isometry3::Identity();
   for (int r = 0; r < 3; ++r) {
@@ -54,7 +45,7 @@ ArmCollider::ArmCollider(const RobotModel& robot, const pcl::PointCloud<pcl::Poi
       for (const urdf::CollisionSharedPtr& c : link->collision_array) {
         if (!c || !c->geometry || c->geometry->type != urdf::Geometry::CYLINDER) continue;
         const auto* cyl = static_cast<const urdf::Cylinder*>(c->geometry.get());
-        const Isometry3 T = poseOf(c->origin);
+        const Isometry3 T = toIsometry(c->origin);  // robot_model.hpp
         const Eigen::Vector3d half = T.linear() * Eigen::Vector3d(0, 0, cyl->length / 2);
         capsules_[index(arm)].push_back(
             {s, {name, T.translation() - half, T.translation() + half, cyl->radius + cfg.margin, beyond_wrist}});
