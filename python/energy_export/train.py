@@ -183,8 +183,15 @@ def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None =
     centre_m = model.grasp_centre.numpy() * SCALE_M
     validate = Validation(load_objects(val_folders, log), cfg, centre_m)
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
-    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: 0.5 * (1 + math.cos(math.pi * min(1.0, s / cfg.steps))))
     t0 = time.monotonic()
+
+    def progress(s: int) -> float:
+        """Share of the budget used: steps, or the time limit if that comes first."""
+        by_time = (time.monotonic() - t0) / (60 * cfg.minutes) if cfg.minutes > 0 else 0.0
+        return min(1.0, max(s / cfg.steps, by_time))
+
+    # cosine decay to 0 at the end of whichever budget (steps or minutes) runs out first
+    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: 0.5 * (1 + math.cos(math.pi * progress(s))))
     run_dsm = run_rank = None
     for step in range(1, cfg.steps + 1):
         opt.zero_grad()

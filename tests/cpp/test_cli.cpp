@@ -12,6 +12,7 @@
 #include "support/support.hpp"
 #include "unidiff/io/json_file.hpp"
 #include "unidiff/io/scene_cloud.hpp"
+#include "unidiff/selection/dual_arm.hpp"
 
 using namespace unidiff;
 using namespace unidiff::test;
@@ -120,8 +121,8 @@ TEST_F(Cli, DualModeWithTwoMasksReportsTwoRegions) {
   EXPECT_EQ(res["grounding"]["regions"]["split"], "semantic");
   EXPECT_GT(res["grounding"]["regions"]["left_points"].get<int>(), 20);
   // Diffusion per region (--dual.samples-per-arm), then the pair stage's funnel.
-  EXPECT_EQ(res["candidates"]["left.samples"].get<int>(), 64);
-  EXPECT_EQ(res["candidates"]["right.samples"].get<int>(), 64);
+  EXPECT_EQ(res["candidates"]["left.samples"].get<int>(), DualArmConfig{}.samples_per_arm);
+  EXPECT_EQ(res["candidates"]["right.samples"].get<int>(), DualArmConfig{}.samples_per_arm);
   EXPECT_LE(res["candidates"]["pairs_visited"].get<int>(), res["candidates"]["pairs"].get<int>());
   ASSERT_TRUE(res["status"] == "ok" || res["status"] == "no_grasp") << res.dump();
   if (res["status"] == "ok") {

@@ -13,6 +13,7 @@
 #include "unidiff/collision/gripper_collision_model.hpp"
 #include "unidiff/collision/gripper_pair.hpp"
 #include "unidiff/collision/mesh_collider.hpp"
+#include "unidiff/collision/occlusion_shadow.hpp"
 #include "unidiff/common/error.hpp"
 #include "unidiff/robot/gripper.hpp"
 #include "unidiff/robot/kinematics.hpp"
@@ -612,4 +613,107 @@ TEST(ArmCollider, TheOpenGripperCountsOnTheWayToThePreGraspButNotOnTheFinalAppro
   EXPECT_EQ(with_gripper.hit(Arm::Right, q).value_or(""), "gripper pad");
   EXPECT_FALSE(with_gripper.hit(Arm::Right, q, /*up_to_wrist=*/true));  // the final approach: the grasp check's job
   EXPECT_FALSE(ArmCollider(robot, cloud, cfg).hit(Arm::Right, q));       // links only: the blob is between the fingers' links
+}
+
+TEST(ArmCollider, TheRobotsOwnTorsoIsAnObstacleForEveryLinkNotMountedOnIt) {
+  const RobotModel robot = RobotModel::loadDefault();
+  const ArmColliderConfig cfg;
+  const ArmCollider collider(robot, tableTop(), cfg);
+  ASSERT_EQ(collider.body().size(), 1u);
+  const BodyBox& torso = collider.body().front();
+  EXPECT_EQ(torso.link, "torso");
+  EXPECT_NEAR(torso.half.z(), 0.35, 1e-12);
+  std::mt19937 rng(11);
+  int inside = 0, reported = 0;
+  for (Arm arm : {Arm::Left, Arm::Right}) {
+    EXPECT_FALSE(collider.hit(arm, robot.neutral(arm)));
+    // At zero the arm stretches out sideways: every link clears the torso, so all are checked.
+    for (const LinkCapsule& c : collider.capsules(arm, ArmJoints::Zero())) EXPECT_TRUE(c.checks_body) << c.link;
+    for (int n = 0; n < 1500; ++n) {
+      ArmJoints q;
+      for (int j = 0; j < 7; ++j) {
+        std::uniform_real_distribution<double> u(robot.lowerLimits(arm)[j], robot.upperLimits(arm)[j]);
+        q[j] = u(rng);
+      }
+      // A checked link whose axis midpoint is deep inside the box must be reported.
+      bool deep = false;
+      for (const LinkCapsule& c : collider.capsules(arm, q)) {
+        const Eigen::Vector3d local = torso.T_base_box.inverse() * ((c.a + c.b) / 2);
+        deep |= c.checks_body && (local.cwiseAbs().array() < torso.half.array() - 0.02).all();
+      }
+      if (!deep) continue;
+      ++inside;
+      const std::string what = collider.hit(arm, q).value_or("");
+      reported += what.find(" against torso") != std::string::npos;
+    }
+  }
+  EXPECT_GT(inside, 20);
+  EXPECT_EQ(reported, inside);
+}
+
+namespace {
+/// The camera-facing half (z >= 0) of a horizontal cylinder along x, radius
+/// 8 mm, 10 cm long, at the origin: what a camera above sees of a handle.
+pcl::PointCloud<pcl::PointXYZ> handleTopHalf() {
+  pcl::PointCloud<pcl::PointXYZ> c;
+  for (double x = -0.05; x <= 0.05; x += 0.001)
+    for (double a = 0; a <= M_PI; a += 0.001 / 0.008)
+      c.push_back(pcl::PointXYZ(float(x), float(0.008 * std::cos(a)), float(0.008 * std::sin(a))));
+  return c;
+}
+/// Fingers closing vertically around that handle, approaching along +y, the
+/// grasp centre on the handle's axis raised by `lift` (m).
+Isometry3 verticalSqueeze(double lift) {
+  Isometry3 T = Isometry3::Identity();
+  T.linear().col(1) = Eigen::Vector3d::UnitZ();   // fingers close along base z
+  T.linear().col(2) = Eigen::Vector3d::UnitY();   // approach along base y
+  T.linear().col(0) = -Eigen::Vector3d::UnitX();  // y x z
+  T.translation() = Eigen::Vector3d(0, 0.0185, lift);  // grasp centre 18.5 mm behind the tips, on the axis
+  return T;
+}
+}  // namespace
+
+TEST(OcclusionShadow, FillsEachCameraRayBehindTheVisibleSurface) {
+  const Eigen::Vector3d camera(0, 0, 0.5);
+  const std::vector<Eigen::Vector3d> surface = {{0, 0, 0.008}, {0.0005, 0, 0.008}, {0.02, 0, 0.0}};
+  const ShadowConfig cfg{0.015, 0.003};
+  const pcl::PointCloud<pcl::PointXYZ> shadow = occlusionShadow(surface, camera, cfg);
+  ASSERT_EQ(shadow.size(), 10u);  // the second point shares the first one's 3 mm voxel; 5 layers each
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NEAR(shadow[i].z, 0.008 - 0.003 * (i + 1), 1e-6);  // straight down the ray below the camera
+    EXPECT_NEAR(shadow[i].x, 0.0, 1e-6);
+  }
+  // Off-axis: along the ray, away from the camera.
+  const Eigen::Vector3d last(shadow[9].x, shadow[9].y, shadow[9].z);
+  EXPECT_NEAR((last - surface[2]).norm(), 0.015, 1e-6);
+  EXPECT_NEAR((last - camera).normalized().dot((surface[2] - camera).normalized()), 1.0, 1e-9);
+  EXPECT_TRUE(occlusionShadow(surface, camera, ShadowConfig{0.0, 0.003}).empty());
+  EXPECT_THROW(ShadowConfig({0.01, 0.0}).validate(), InputError);
+  EXPECT_THROW(ShadowConfig({-0.01, 0.003}).validate(), InputError);
+}
+
+TEST(OcclusionShadow, APadInAHandlesUnseenUndersideCollidesOnlyWithTheShadow) {
+  const GripperModel gripper = GripperModel::loadDefault();
+  const GripperCollisionModel model(gripper);
+  const pcl::PointCloud<pcl::PointXYZ> seen = handleTopHalf();
+  pcl::PointCloud<pcl::PointXYZ> with_shadow = seen;
+  std::vector<Eigen::Vector3d> surface;
+  for (const auto& p : seen.points) surface.emplace_back(p.x, p.y, p.z);
+  with_shadow += occlusionShadow(surface, Eigen::Vector3d(0, 0, 0.5), ShadowConfig{0.015, 0.003});  // about the handle's thickness
+  const CollisionConfig strict{0.0, 2, 0.0};
+  const CloudCollider cloud(model, seen, strict), shadowed(model, with_shadow, strict);
+  const double open = gripper.widthMax();  // 57.7 mm: the pads' inner faces 28.85 mm above and below the centre
+  // Centre 24 mm above the axis: the lower pad spans z -11.35 .. -4.85 mm, 3 mm into the handle's underside.
+  const Isometry3 low_pad_inside = verticalSqueeze(0.024);
+  EXPECT_FALSE(cloud.collides(low_pad_inside, open));  // the camera saw nothing there
+  EXPECT_TRUE(shadowed.collides(low_pad_inside, open));
+  // Centre on the axis: both pads 20 mm clear of the handle, free either way.
+  EXPECT_FALSE(cloud.collides(verticalSqueeze(0.0), open));
+  EXPECT_FALSE(shadowed.collides(verticalSqueeze(0.0), open));
+  // What the real handle says: the whole cylinder.
+  pcl::PointCloud<pcl::PointXYZ> whole = seen;
+  for (const auto& p : seen.points) whole.push_back(pcl::PointXYZ(p.x, p.y, -p.z));
+  const CloudCollider truth(model, whole, strict);
+  EXPECT_TRUE(truth.collides(low_pad_inside, open));
+  EXPECT_FALSE(truth.collides(verticalSqueeze(0.0), open));
 }

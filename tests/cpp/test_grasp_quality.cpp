@@ -1,4 +1,5 @@
-// Contacts, antipodality and Ferrari-Canny force closure on hand-made cases.
+// Contacts, antipodality, Ferrari-Canny force closure and centring between
+// the pads on hand-made cases.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -7,6 +8,9 @@
 #include "unidiff/dataset/grasp_label.hpp"
 #include "unidiff/selection/force_closure.hpp"
 #include "unidiff/selection/pad_contacts.hpp"
+#include "unidiff/selection/single_arm.hpp"
+#include "unidiff/collision/cloud_collider.hpp"
+#include "unidiff/robot/gripper.hpp"
 
 using namespace unidiff;
 using unidiff::test::boxSurface;
@@ -87,4 +91,54 @@ TEST(PadContacts, ABoxWiderThanTheOpeningOrBesideTheFingersIsNoGrasp) {
   const PadContacts pc = findPadContacts(g, high, Isometry3::Identity(), g.widthMax());
   EXPECT_TRUE(pc.touching);
   EXPECT_FALSE(pc.within_pads);
+}
+
+namespace {
+/// Both faces of an upright plate 12 mm thick (y = +-6 mm), 6 x 6 cm, every 1 mm.
+pcl::PointCloud<pcl::PointXYZ> plate() {
+  pcl::PointCloud<pcl::PointXYZ> c;
+  for (double x = -0.03; x <= 0.03; x += 0.001)
+    for (double z = -0.03; z <= 0.03; z += 0.001)
+      for (double y : {-0.006, 0.006}) c.push_back(pcl::PointXYZ(float(x), float(y), float(z)));
+  return c;
+}
+/// Top-down across the plate (fingers closing along base y), the grasp
+/// centre at the plate's middle height and `dy` m beside its mid-plane.
+Candidate acrossThePlate(double dy) {
+  Isometry3 T = Isometry3::Identity();
+  T.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();  // grasp z = base -z, y = base -y
+  T.translation() = Eigen::Vector3d(0, dy, -0.0185);  // the centre is 18.5 mm behind the fingertips
+  return {T, 0.0, 0.0};
+}
+}  // namespace
+
+TEST(CentreBetweenPads, AnOffCentreGraspIsMovedUntilThePlateSitsMidwayBetweenThePads) {
+  const GripperModel gripper = GripperModel::loadDefault();
+  const CloudCollider scene(GripperCollisionModel(gripper), plate(), CollisionConfig{});
+  // The pads' inner faces are 28.85 mm either side of the centre. 16 mm off,
+  // the plate spans 10 .. 22 mm on one side: clear, but 6.85 mm from one pad
+  // and 38.85 mm from the other. 26 mm off, a pad is in the plate.
+  std::vector<Candidate> c = {acrossThePlate(0.016), acrossThePlate(0.0), acrossThePlate(0.026)};
+  ASSERT_FALSE(scene.collides(c[0].T_base_grasp, gripper.widthMax()));
+  ASSERT_TRUE(scene.collides(c[2].T_base_grasp, gripper.widthMax()));
+  const auto span = closingSpan(gripper, scene.points(), c[0].T_base_grasp);
+  ASSERT_TRUE(span);
+  EXPECT_NEAR(span->first, 0.010, 1e-6);
+  EXPECT_NEAR(span->second, 0.022, 1e-6);
+  // At most 10 mm: nothing moves (the first is 16 mm off, the second centred).
+  std::vector<Candidate> capped = c;
+  EXPECT_EQ(centreBetweenPads(capped, gripper, scene, 0.010), 0);
+  EXPECT_TRUE(capped[0].T_base_grasp.isApprox(c[0].T_base_grasp));
+  // At most 20 mm: the first moves onto the plate's mid-plane, turning not
+  // at all. The third sees only the near face (the far one is in its pad), at
+  // 20 mm: it moves there, out of the plate. The second was centred already.
+  std::vector<Candidate> moved = c;
+  EXPECT_EQ(centreBetweenPads(moved, gripper, scene, 0.020), 2);
+  EXPECT_NEAR(moved[0].T_base_grasp.translation().y(), 0.0, 1e-6);
+  EXPECT_TRUE(moved[0].T_base_grasp.linear().isApprox(c[0].T_base_grasp.linear()));
+  EXPECT_NEAR(moved[1].T_base_grasp.translation().y(), 0.0, 1e-6);
+  EXPECT_NEAR(moved[2].T_base_grasp.translation().y(), 0.006, 1e-6);
+  for (const Candidate& m : moved) EXPECT_FALSE(scene.collides(m.T_base_grasp, gripper.widthMax()));
+  std::vector<Candidate> off = c;
+  EXPECT_EQ(centreBetweenPads(off, gripper, scene, 0.0), 0);
 }

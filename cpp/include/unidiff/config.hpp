@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "unidiff/collision/collision_config.hpp"
+#include "unidiff/collision/occlusion_shadow.hpp"
 #include "unidiff/diffusion/langevin.hpp"
 #include "unidiff/grounding/grounding_config.hpp"
 #include "unidiff/selection/dual_arm.hpp"
@@ -28,7 +29,9 @@ GraspMethod parseGraspMethod(const std::string& text);
 struct PlannerConfig {
   GroundingConfig grounding;
   LangevinConfig diffusion;
-  CollisionConfig collision{0.0, 2, 0.01};  ///< scene checks tolerate 2 noisy points; grippers of a pair 1 cm apart
+  /// Scene checks: each point 1 mm fat, 2 noisy points tolerated; grippers of a pair 1 cm apart.
+  CollisionConfig collision{0.001, 2, 0.01};
+  ShadowConfig shadow;  ///< the unseen side behind P, occupied for the gripper check
   SelectionConfig selection;
   DualArmConfig dual;
   PartHitConfig part_hit;

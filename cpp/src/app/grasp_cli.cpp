@@ -159,6 +159,7 @@ int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanne
     throw InputError("--method", "random-regions is a dual-arm baseline; single-arm tasks take object, filter, part-guided");
   }
   cfg.collision.validate();
+  cfg.shadow.validate();
   const std::filesystem::path out(o.out);
   requireOutputFolder(out);  // refuse bad output paths before any work
   if (!o.render.empty()) requireOutputFolder(o.render);

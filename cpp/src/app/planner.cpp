@@ -37,9 +37,11 @@ std::vector<Eigen::Vector3d> finitePoints(const Cloud& c) {
 }
 
 /// The scene points inside the bounding box of every candidate's open
-/// gripper (the boxes' corners, plus a margin): no other point can collide,
-/// and the collider is built on far fewer points.
-Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidates, const GripperModel& gripper) {
+/// gripper (the boxes' corners, plus 1 cm and `reach`, how far a candidate may
+/// still move): no other point can collide, and the collider is built on far
+/// fewer points.
+Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidates, const GripperModel& gripper,
+                     double reach) {
   Eigen::AlignedBox3d box;
   for (const Candidate& c : candidates) {
     for (const GripperBox& b : gripper.boxes())
@@ -47,10 +49,18 @@ Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidate
   }
   Cloud out;
   if (box.isEmpty()) return out;
-  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(0.01);
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(0.01 + reach);
   const Eigen::AlignedBox3d grown(box.min() - margin, box.max() + margin);
   for (const auto& p : scene.points)
     if (grown.contains(Eigen::Vector3d(p.x, p.y, p.z))) out.push_back(p);
+  return out;
+}
+
+/// The scene cloud plus the camera's shadow behind the object.
+Cloud withShadow(const Cloud& scene, const std::vector<Eigen::Vector3d>& object, const Camera& camera,
+                 const ShadowConfig& cfg) {
+  Cloud out = scene;
+  out += occlusionShadow(object, camera.T_base_camera.translation(), cfg);
   return out;
 }
 
@@ -85,7 +95,7 @@ double halfDiagonal(const std::vector<Eigen::Vector3d>& points) {
 GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object,
                                            const Cloud& target, const std::optional<Plane>& table,
                                            const Normalisation& norm, const PlannerConfig& cfg,
-                                           std::uint64_t seed) const {
+                                           std::uint64_t seed, bool on_target_only) const {
   const EnergyModelInfo& info = energy_.info();
   const EnergyCloud Pt = EnergyCloud::prepare(target, norm, info);
   const bool guided = cfg.method == GraspMethod::PartGuided;
@@ -104,7 +114,7 @@ GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vect
     a.on_part = landsOnPart(energy_.centre(s.poses[i]), P.points(), Pt.points(), static_cast<float>(info.scale_m),
                             cfg.part_hit);
     out.on_part += a.on_part;
-    if (cfg.method == GraspMethod::Filter && !a.on_part) continue;
+    if (on_target_only && !a.on_part) continue;
     if (!squeezes(gripper(), object, a.T_base_grasp, cfg.selection.min_squeeze)) continue;
     out.candidates.push_back({a.T_base_grasp, a.energy, guided ? s.energy_part[i] : 0.0});
   }
@@ -139,11 +149,15 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   const Normalisation norm = Normalisation::fromObject(g.object, energy_.info().scale_m);
   const EnergyCloud P = EnergyCloud::prepare(g.object, norm, energy_.info());
   const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
-  Sampled s = sample(P, object, g.parts.front(), g.table, norm, cfg, seed);
+  Sampled s = sample(P, object, g.parts.front(), g.table, norm, cfg, seed, cfg.method == GraspMethod::Filter);
   timer.mark("diffusion");
   const std::vector<Candidate>& candidates = s.candidates;
-  const CloudCollider scene(collision_model_, cropToGrippers(g.scene, candidates, gripper()), cfg.collision);
+  const Cloud occupied = withShadow(g.scene, object, camera, cfg.shadow);
+  const CloudCollider scene(collision_model_, cropToGrippers(occupied, candidates, gripper(), cfg.selection.max_centring),
+                            cfg.collision);
   timer.mark("scene_collider");
+  const int centred = centreBetweenPads(s.candidates, gripper(), scene, cfg.selection.max_centring);
+  timer.mark("centring");
   const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links, &gripper());
   timer.mark("arm_collider");
   const SingleArmSelection sel =
@@ -154,6 +168,7 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   r.candidates.emplace_back("on_part", s.on_part);
   r.candidates.emplace_back(cfg.method == GraspMethod::Filter ? "on_part_squeezed" : "squeezed",
                             static_cast<long long>(candidates.size()));
+  r.candidates.emplace_back("centred", centred);
   r.candidates.emplace_back("collision_free", sel.collision_free);
   r.candidates.emplace_back("ik_tried", sel.ik_tried);
   r.candidates.emplace_back("chosen", sel.chosen ? 1 : 0);
@@ -183,14 +198,19 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   const bool baseline = cfg.method == GraspMethod::RandomRegions;
   const Regions regions = baseline ? randomFpsKnnRegions(g.object, cfg.dual.baseline_region_points, seed) : *g.regions;
   const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
-  Sampled left = sample(P, object, regions.left, g.table, norm, per_arm, regionSeed(seed, 0));
-  Sampled right = sample(P, object, regions.right, g.table, norm, per_arm, regionSeed(seed, 1));
+  Sampled left = sample(P, object, regions.left, g.table, norm, per_arm, regionSeed(seed, 0), cfg.dual.on_region_only);
+  Sampled right = sample(P, object, regions.right, g.table, norm, per_arm, regionSeed(seed, 1), cfg.dual.on_region_only);
   timer.mark("diffusion");
 
   std::vector<Candidate> both = left.candidates;
   both.insert(both.end(), right.candidates.begin(), right.candidates.end());
-  const CloudCollider scene(collision_model_, cropToGrippers(g.scene, both, gripper()), cfg.collision);
+  const Cloud occupied = withShadow(g.scene, object, camera, cfg.shadow);
+  const CloudCollider scene(collision_model_, cropToGrippers(occupied, both, gripper(), cfg.selection.max_centring),
+                            cfg.collision);
   timer.mark("scene_collider");
+  const int centred = centreBetweenPads(left.candidates, gripper(), scene, cfg.selection.max_centring) +
+                      centreBetweenPads(right.candidates, gripper(), scene, cfg.selection.max_centring);
+  timer.mark("centring");
   const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links, &gripper());
   timer.mark("arm_collider");
   const SurfacePoints surface = estimateSurface(object, camera.T_base_camera.translation(), cfg.dual.normal_radius);
@@ -212,6 +232,7 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
     r.candidates.emplace_back(side + ".ik_tried", funnels[a].second->ik_tried);
     r.candidates.emplace_back(side + ".reachable", funnels[a].second->reachable);
   }
+  r.candidates.emplace_back("centred", centred);
   r.candidates.emplace_back("pairs", sel.pairs.pairs);
   r.candidates.emplace_back("pairs_visited", sel.pairs.visited);
   r.candidates.emplace_back("pairs_collision_free", sel.pairs.collision_free);

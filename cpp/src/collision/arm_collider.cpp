@@ -1,6 +1,8 @@
 #include "unidiff/collision/arm_collider.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <kdl/chain.hpp>
 #include <urdf_model/model.h>
@@ -29,6 +31,21 @@ double segmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const
   return (a + t * ab - p).norm();
 }
 
+/// The pose of `link` in the base frame when only fixed joints lie between
+/// them; nullopt otherwise (the link moves).
+std::optional<Isometry3> fixedPose(const urdf::ModelInterface& model, urdf::LinkConstSharedPtr link,
+                                   const std::string& base) {
+  Isometry3 T = Isometry3::Identity();
+  while (link && link->name != base) {
+    const urdf::JointConstSharedPtr& j = link->parent_joint;
+    if (!j || j->type != urdf::Joint::FIXED) return std::nullopt;
+    T = toIsometry(j->parent_to_joint_origin_transform) * T;
+    link = model.getLink(j->parent_link_name);
+  }
+  if (!link) return std::nullopt;
+  return T;
+}
+
 }  // namespace
 
 ArmCollider::ArmCollider(const RobotModel& robot, const pcl::PointCloud<pcl::PointXYZ>& scene_base,
@@ -51,6 +68,24 @@ ArmCollider::ArmCollider(const RobotModel& robot, const pcl::PointCloud<pcl::Poi
             {s, {name, T.translation() - half, T.translation() + half, cyl->radius + cfg.margin, beyond_wrist}});
       }
     }
+  }
+  std::vector<urdf::LinkSharedPtr> links;
+  robot.urdf().getLinks(links);
+  for (const urdf::LinkSharedPtr& link : links) {
+    const std::optional<Isometry3> T_base_link = fixedPose(robot.urdf(), link, robot.baseLink());
+    if (!T_base_link) continue;
+    for (const urdf::CollisionSharedPtr& c : link->collision_array) {
+      if (!c || !c->geometry || c->geometry->type != urdf::Geometry::BOX) continue;
+      const auto* box = static_cast<const urdf::Box*>(c->geometry.get());
+      body_.push_back({link->name, *T_base_link * toIsometry(c->origin),
+                       Eigen::Vector3d(box->dim.x, box->dim.y, box->dim.z) / 2});
+    }
+  }
+  // Links that touch the body with the arm at zero are mounted on it.
+  for (Arm arm : {Arm::Left, Arm::Right}) {
+    std::vector<Capsule>& caps = capsules_[index(arm)];
+    const std::vector<LinkCapsule> at_zero = place(arm, ArmJoints::Zero(), nullptr);
+    for (std::size_t i = 0; i < caps.size(); ++i) caps[i].local.checks_body = !bodyHit(at_zero[i]);
   }
   for (const pcl::PointXYZ& p : scene_base.points) {
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) points_->push_back(p);
@@ -109,12 +144,31 @@ std::optional<std::string> ArmCollider::gripperHit(const Isometry3& T_base_grasp
   return std::nullopt;
 }
 
+std::optional<std::string> ArmCollider::bodyHit(const LinkCapsule& c) const {
+  // Points along the axis at most 1 cm apart, each against every box.
+  const int steps = std::max(1, static_cast<int>(std::ceil((c.b - c.a).norm() / 0.01)));
+  for (const BodyBox& box : body_) {
+    const Isometry3 T_box_base = box.T_base_box.inverse();
+    const Eigen::Vector3d half = box.half + Eigen::Vector3d::Constant(cfg_.margin);
+    for (int i = 0; i <= steps; ++i) {
+      const Eigen::Vector3d local = T_box_base * (c.a + (c.b - c.a) * (static_cast<double>(i) / steps));
+      if ((local.cwiseAbs() - half).cwiseMax(0.0).norm() <= c.radius) return c.link + " against " + box.link;
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<std::string> ArmCollider::hit(Arm arm, const ArmJoints& q, bool up_to_wrist) const {
-  if (!cfg_.enabled || !tree_) return std::nullopt;
+  if (!cfg_.enabled) return std::nullopt;
   std::vector<int> found;
   std::vector<float> d2;
   Isometry3 T_base_grasp = Isometry3::Identity();
   const std::vector<LinkCapsule> links = place(arm, q, &T_base_grasp);
+  for (const LinkCapsule& c : links) {
+    if (!c.checks_body) continue;
+    if (auto b = bodyHit(c)) return b;
+  }
+  if (!tree_) return std::nullopt;
   if (gripper_ && !up_to_wrist) {
     if (auto g = gripperHit(T_base_grasp)) return g;
   }

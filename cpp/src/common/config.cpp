@@ -64,9 +64,13 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   addc("point-radius", cfg.collision.point_radius, "m; each scene point is a sphere of this radius");
   addc("allowed-points", cfg.collision.allowed_points, "scene points inside the gripper still counted as free (sensor noise)");
   addc("dual-clearance", cfg.collision.dual_clearance, "m; the two grippers of a pair closer than this collide");
+  addc("shadow-depth", cfg.shadow.depth, "m; the camera's shadow this far behind P counts as occupied (0 = off)");
+  addc("shadow-step", cfg.shadow.step, "m; spacing of the shadow points along each ray");
 
   auto adds = adder("selection", "Selection (reachability, part hit)");
   adds("max-ik-candidates", cfg.selection.max_ik_candidates, "IK is tried on at most this many collision-free grasps");
+  adds("max-centring", cfg.selection.max_centring,
+       "m; grasps are centred between their pads on the scene and its shadow when that moves them at most this (0 = off)");
   adds("min-squeeze", cfg.selection.min_squeeze, "m; what lies between the pads must be this much wider than their closed gap");
   adds("ik-restarts", cfg.selection.ik.max_restarts, "random IK restarts per solve (of the grasp; the pre-grasp starts from it)");
   adds("max-approach-joint-move", cfg.selection.max_approach_joint_move,
@@ -79,6 +83,7 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   DualArmConfig& u = cfg.dual;
   auto addu = adder("dual", "Dual-arm pair selection");
   addu("samples-per-arm", u.samples_per_arm, "N, diffusion samples per target region (dual-arm tasks)");
+  addu("on-region-only", u.on_region_only, "keep only grasps whose centre lands on their region (0/1)");
   addu("max-energy", u.max_energy, "delta: a grasp is kept when E(H,0,P) and E(H,0,Pt_i) are both below it");
   addu("pair-candidates", u.pair_candidates, "reachable grasps kept per arm before pairing");
   addu("max-ik-candidates", u.max_ik_candidates, "IK is tried on at most this many grasps per arm");

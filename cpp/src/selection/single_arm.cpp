@@ -79,8 +79,9 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
   return out;
 }
 
-std::optional<double> closingExtent(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points,
-                                    const Isometry3& T_base_grasp) {
+std::optional<std::pair<double, double>> closingSpan(const GripperModel& gripper,
+                                                     const std::vector<Eigen::Vector3d>& points,
+                                                     const Isometry3& T_base_grasp) {
   const GripperBox* pad = nullptr;
   for (const GripperBox& b : gripper.boxes())
     if (b.name == "pad") pad = &b;
@@ -95,7 +96,32 @@ std::optional<double> closingExtent(const GripperModel& gripper, const std::vect
     hi = std::max(hi, q.y());
   }
   if (!(hi >= lo)) return std::nullopt;
-  return hi - lo;
+  return std::make_pair(lo, hi);
+}
+
+std::optional<double> closingExtent(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points,
+                                    const Isometry3& T_base_grasp) {
+  const auto span = closingSpan(gripper, points, T_base_grasp);
+  if (!span) return std::nullopt;
+  return span->second - span->first;
+}
+
+int centreBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gripper, const CloudCollider& scene,
+                      double max_shift) {
+  if (!(max_shift > 0)) return 0;
+  int moved = 0;
+  for (Candidate& c : candidates) {
+    const auto span = closingSpan(gripper, scene.points(), c.T_base_grasp);
+    if (!span) continue;
+    const double mid = 0.5 * (span->first + span->second);
+    if (std::abs(mid) > max_shift || std::abs(mid) < 1e-4) continue;  // too far, or centred already
+    Isometry3 centred = c.T_base_grasp;
+    centred.translation() += c.T_base_grasp.linear().col(1) * mid;
+    if (scene.collides(centred, gripper.widthMax())) continue;
+    c.T_base_grasp = centred;
+    ++moved;
+  }
+  return moved;
 }
 
 double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp) {

@@ -46,8 +46,9 @@ class GraspPlanner {
   GraspPlanner(const std::filesystem::path& weights, GripperModel gripper);
 
   /// The samples of one target region (part-guided, or unconstrained for the
-  /// baselines) in the base frame, and the candidates: those the method keeps
-  /// whose pads squeeze some of the observed `object` (squeezes()). With a
+  /// baselines) in the base frame, and the candidates: those whose pads
+  /// squeeze some of the observed `object` (squeezes()) and, with
+  /// `on_target_only`, whose centre lands on `target` (landsOnPart). With a
   /// `table` that the object stands on, sampling keeps the grippers above it
   /// (SupportPlaneGuard, cfg.diffusion.support).
   struct Sampled {
@@ -57,7 +58,7 @@ class GraspPlanner {
   };
   Sampled sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object, const Cloud& target,
                  const std::optional<Plane>& table, const Normalisation& norm, const PlannerConfig& cfg,
-                 std::uint64_t seed) const;
+                 std::uint64_t seed, bool on_target_only) const;
   GraspResult graspResult(const Candidate& c, const ArmSolution& sol, const Camera& camera,
                           const std::vector<Eigen::Vector3d>& object, int part) const;
   /// Dual-arm tasks: part-guided diffusion on each region (the grounded ones,

@@ -6,7 +6,11 @@
 // gripper at the grasp; this checks the arm, and the gripper on its way to
 // the pre-grasp, at every joint configuration on the way there, so that an
 // elbow sweeping through the target or a distractor, or fingers coming down
-// onto a pot's rim, are found before the robot moves.
+// onto a pot's rim, are found before the robot moves. The robot's own body
+// (the URDF's collision boxes on links fixed to the base: the torso) is an
+// obstacle too, for every link that does not already touch it with the arm
+// at zero (a link mounted on the body; on the Baxter none is): a forearm
+// folded against the torso would stall the arm on its way.
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,6 +38,14 @@ struct LinkCapsule {
   Eigen::Vector3d a, b;  ///< axis end points (m)
   double radius = 0;     ///< m, margin included
   bool beyond_wrist = false;  ///< the hand and the gripper base
+  bool checks_body = true;    ///< tested against the robot's body boxes
+};
+
+/// A collision box of a link fixed to the base (base frame).
+struct BodyBox {
+  std::string link;
+  Isometry3 T_base_box = Isometry3::Identity();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();  ///< half extents (m)
 };
 
 class ArmCollider {
@@ -44,7 +56,8 @@ class ArmCollider {
               const GripperModel* gripper = nullptr);
 
   /// The first link (or "gripper <box>") of `arm` at `q` that holds more than
-  /// allowed_points scene points; nullopt when none does. With `up_to_wrist`,
+  /// allowed_points scene points, or "<link> against <body link>" for a link
+  /// within margin of the robot's body; nullopt when none is. With `up_to_wrist`,
   /// the hand, the gripper base and the gripper are left out (the final
   /// approach, where the gripper check at the grasp covers them and the
   /// object is meant to be near).
@@ -52,6 +65,8 @@ class ArmCollider {
 
   /// Every link capsule of `arm` at `q`, shoulder first.
   std::vector<LinkCapsule> capsules(Arm arm, const ArmJoints& q) const;
+  /// The robot's body boxes the arm links are checked against.
+  const std::vector<BodyBox>& body() const { return body_; }
 
  private:
   struct Capsule {
@@ -61,11 +76,13 @@ class ArmCollider {
   /// The grasp frame (the chain's end) and the capsules at `q`.
   std::vector<LinkCapsule> place(Arm arm, const ArmJoints& q, Isometry3* T_base_grasp) const;
   std::optional<std::string> gripperHit(const Isometry3& T_base_grasp) const;
+  std::optional<std::string> bodyHit(const LinkCapsule& c) const;
 
   const RobotModel& robot_;
   const GripperModel* gripper_ = nullptr;
   ArmColliderConfig cfg_;
   std::vector<Capsule> capsules_[2];
+  std::vector<BodyBox> body_;
   pcl::PointCloud<pcl::PointXYZ>::Ptr points_;
   std::shared_ptr<pcl::KdTreeFLANN<pcl::PointXYZ>> tree_;
 };

@@ -25,7 +25,8 @@
 namespace unidiff {
 
 struct DualArmConfig {
-  int samples_per_arm = 64;    ///< N, diffusion samples per target region
+  int samples_per_arm = 96;    ///< N, diffusion samples per target region (the scene checks keep about 1 in 5)
+  bool on_region_only = true;  ///< a grasp is kept only when its centre lands on its region (landsOnPart)
   double max_energy = -2.0;    ///< delta: both E(H,0,P) and E(H,0,Pt_i) must be below it
   int pair_candidates = 12;    ///< reachable grasps kept per arm for pairing
   int max_ik_candidates = 40;  ///< IK is tried on at most this many grasps per arm

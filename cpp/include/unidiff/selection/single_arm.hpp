@@ -30,6 +30,9 @@ struct SelectionConfig {
   /// another IK branch (a wrist turned by pi) sweeps the gripper through the
   /// scene or the arm itself instead of moving it 0.10 m along its axis.
   double max_approach_joint_move = 0.8;
+  /// m; candidates are centred between their pads when that moves them at
+  /// most this far (0 = off; centreBetweenPads)
+  double max_centring = 0.015;
   ApproachConfig approach;      ///< the via pose and the sampling of the arm's path
   ArmColliderConfig arm_links;  ///< the arm's links against the scene along that path
   /// Per solve. Restarts, not CPU time, bound it, so that the same inputs
@@ -85,15 +88,29 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
                                    const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg,
                                    const ArmCollider* arm_links = nullptr);
 
-/// The extent (m) along the grasp y axis of the `points` (base frame) in the
-/// closing region of the open gripper (between the pads, within their length
-/// and depth); nullopt when no point lies there.
+/// The least and greatest y (grasp frame, m) of the `points` (base frame) in
+/// the closing region of the open gripper (between the pads, within their
+/// length and depth); nullopt when no point lies there.
+std::optional<std::pair<double, double>> closingSpan(const GripperModel& gripper,
+                                                     const std::vector<Eigen::Vector3d>& points,
+                                                     const Isometry3& T_base_grasp);
+
+/// The extent (m) of closingSpan; nullopt when no point lies there.
 std::optional<double> closingExtent(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points,
                                     const Isometry3& T_base_grasp);
 
 /// Pad gap the gripper closes to on `points`: closingExtent clamped to the
 /// gripper's range; the open width when no point lies there.
 double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp);
+
+/// Each candidate moved along its closing axis so that what lies between its
+/// pads (closingSpan of the collider's points: the scene and the camera's
+/// shadow) is centred, when that is at most `max_shift` m away and the moved
+/// gripper is clear of `scene`; otherwise it stays. An off-centre grasp has
+/// one pad at the surface it saw, and the other one, or the same one, a few
+/// millimetres into the side it did not see. Returns how many moved.
+int centreBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gripper, const CloudCollider& scene,
+                      double max_shift);
 
 /// Whether the fingers squeeze what lies between them: its closingExtent is at
 /// least widthMin + min_squeeze.

@@ -1,0 +1,34 @@
+#pragma once
+// What the camera cannot see behind an object's visible surface. One view
+// shows only the near side of a part; a gripper whose far pad is planned
+// into the unseen side passes the check against the cloud and then presses
+// into the real object. The shadow is a prior on that side: points filling
+// each camera ray from a visible surface point to `depth` behind it, added
+// to the cloud the gripper is checked against. A part at most that thick
+// (a handle, a rim) is then occupied where it really is; behind a thicker
+// one the check stays optimistic, as before.
+#include <vector>
+
+#include <Eigen/Core>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+namespace unidiff {
+
+struct ShadowConfig {
+  double depth = 0.015;  ///< m behind each visible point (0 = no shadow): about a handle's thickness
+  double step = 0.003;   ///< m between shadow points along a ray, and the voxel the surface is thinned to first
+
+  /// Throws InputError naming the field when a value is negative, not finite,
+  /// or the step is 0 while depth is not.
+  void validate() const;
+};
+
+/// Shadow points of `surface` (base frame, m; non-finite points skipped) seen
+/// from `camera_centre`: the surface thinned to one point per `step` voxel,
+/// then each such point moved `step`, 2 `step`, ... up to `depth` further
+/// along its camera ray. Empty when depth is 0.
+pcl::PointCloud<pcl::PointXYZ> occlusionShadow(const std::vector<Eigen::Vector3d>& surface,
+                                               const Eigen::Vector3d& camera_centre, const ShadowConfig& cfg);
+
+}  // namespace unidiff
