@@ -56,12 +56,16 @@ Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidate
   return out;
 }
 
-/// The scene cloud plus the camera's shadow behind the object.
-Cloud withShadow(const Cloud& scene, const std::vector<Eigen::Vector3d>& object, const Camera& camera,
-                 const ShadowConfig& cfg) {
-  Cloud out = scene;
-  out += occlusionShadow(object, camera.T_base_camera.translation(), cfg);
-  return out;
+/// What the candidates' grippers are checked against: the scene cloud plus
+/// the camera's shadow behind the object, cropped to where the grippers are
+/// or may be centred to.
+CloudCollider occupiedSpace(const GripperCollisionModel& model, const Cloud& scene,
+                            const std::vector<Eigen::Vector3d>& object, const std::vector<Candidate>& candidates,
+                            const Camera& camera, const PlannerConfig& cfg) {
+  Cloud occupied = scene;
+  occupied += occlusionShadow(object, camera.T_base_camera.translation(), cfg.shadow);
+  return CloudCollider(model, cropToGrippers(occupied, candidates, model.gripper(), cfg.selection.max_centring),
+                       cfg.collision);
 }
 
 }  // namespace
@@ -152,9 +156,7 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   Sampled s = sample(P, object, g.parts.front(), g.table, norm, cfg, seed, cfg.method == GraspMethod::Filter);
   timer.mark("diffusion");
   const std::vector<Candidate>& candidates = s.candidates;
-  const Cloud occupied = withShadow(g.scene, object, camera, cfg.shadow);
-  const CloudCollider scene(collision_model_, cropToGrippers(occupied, candidates, gripper(), cfg.selection.max_centring),
-                            cfg.collision);
+  const CloudCollider scene = occupiedSpace(collision_model_, g.scene, object, candidates, camera, cfg);
   timer.mark("scene_collider");
   const int centred = centreBetweenPads(s.candidates, gripper(), scene, cfg.selection.max_centring);
   timer.mark("centring");
@@ -204,9 +206,7 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
 
   std::vector<Candidate> both = left.candidates;
   both.insert(both.end(), right.candidates.begin(), right.candidates.end());
-  const Cloud occupied = withShadow(g.scene, object, camera, cfg.shadow);
-  const CloudCollider scene(collision_model_, cropToGrippers(occupied, both, gripper(), cfg.selection.max_centring),
-                            cfg.collision);
+  const CloudCollider scene = occupiedSpace(collision_model_, g.scene, object, both, camera, cfg);
   timer.mark("scene_collider");
   const int centred = centreBetweenPads(left.candidates, gripper(), scene, cfg.selection.max_centring) +
                       centreBetweenPads(right.candidates, gripper(), scene, cfg.selection.max_centring);
