@@ -77,8 +77,8 @@ ArmCollider::ArmCollider(const RobotModel& robot, const pcl::PointCloud<pcl::Poi
     for (const urdf::CollisionSharedPtr& c : link->collision_array) {
       if (!c || !c->geometry || c->geometry->type != urdf::Geometry::BOX) continue;
       const auto* box = static_cast<const urdf::Box*>(c->geometry.get());
-      body_.push_back({link->name, *T_base_link * toIsometry(c->origin),
-                       Eigen::Vector3d(box->dim.x, box->dim.y, box->dim.z) / 2});
+      const Isometry3 T_base_box = *T_base_link * toIsometry(c->origin);
+      body_.push_back({link->name, T_base_box, T_base_box.inverse(), Eigen::Vector3d(box->dim.x, box->dim.y, box->dim.z) / 2});
     }
   }
   // Links that touch the body with the arm at zero are mounted on it.
@@ -148,10 +148,9 @@ std::optional<std::string> ArmCollider::bodyHit(const LinkCapsule& c) const {
   // Points along the axis at most 1 cm apart, each against every box.
   const int steps = std::max(1, static_cast<int>(std::ceil((c.b - c.a).norm() / 0.01)));
   for (const BodyBox& box : body_) {
-    const Isometry3 T_box_base = box.T_base_box.inverse();
     const Eigen::Vector3d half = box.half + Eigen::Vector3d::Constant(cfg_.margin);
     for (int i = 0; i <= steps; ++i) {
-      const Eigen::Vector3d local = T_box_base * (c.a + (c.b - c.a) * (static_cast<double>(i) / steps));
+      const Eigen::Vector3d local = box.T_box_base * (c.a + (c.b - c.a) * (static_cast<double>(i) / steps));
       if ((local.cwiseAbs() - half).cwiseMax(0.0).norm() <= c.radius) return c.link + " against " + box.link;
     }
   }

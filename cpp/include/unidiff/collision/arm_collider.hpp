@@ -45,6 +45,7 @@ struct LinkCapsule {
 struct BodyBox {
   std::string link;
   Isometry3 T_base_box = Isometry3::Identity();
+  Isometry3 T_box_base = Isometry3::Identity();    ///< its inverse, for the checks along a path
   Eigen::Vector3d half = Eigen::Vector3d::Zero();  ///< half extents (m)
 };
 
