@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
   sample->add_option("--noise", so.langevin.noise, "injected noise scale")->capture_default_str();
   sample->add_option("--refine-step", so.langevin.refine_step, "refinement step size factor")->capture_default_str();
   sample->add_option("--seed", so.seed, "seed")->capture_default_str();
+  sample->add_flag("--collision-guard", so.collision_guard,
+                   "also follow the barrier that keeps the gripper boxes off P's points (as the planner does)");
 
   // The table benchmarks take the Python benchmark's own flags (see their --help).
   std::vector<std::string> table_args;

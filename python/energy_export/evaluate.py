@@ -9,12 +9,16 @@ instances drawn from other seeds than the training data) and its first
   together) and with P one partial view (the grasps that view supports);
   P is prepared as at run time;
 * sampling: plain unconstrained Langevin sampling with the C++ runtime
-  (``unidiff_bench sample``), the samples labelled by the C++ labeller
+  (``unidiff_bench sample``) on one partial view (``--cloud view``, what
+  the camera gives the planner; its unseen side is unknown to the energy)
+  or on the whole object (``--cloud whole``, all views together, as
+  SE(3)-DiffusionFields and CGDF evaluate their samplers), the samples
+  labelled by the C++ labeller
   (``unidiff_label --grasps-in``: FCL collision against the mesh, pad
   contacts, Ferrari-Canny force closure); the share that is collision-free
   and in force closure, over all samples and over the lower-energy half.
 
-    python -m energy_export.evaluate --data /tmp/ds_test [--weights W] [--samples 64] [--json OUT]
+    python -m energy_export.evaluate --data /tmp/ds_test [--weights W] [--samples 64] [--cloud view|whole] [--json OUT]
 """
 
 from __future__ import annotations
@@ -61,7 +65,7 @@ def sample_and_label(folder: Path, points_m: np.ndarray, samples: int, seed: int
 
 
 def evaluate(data: Path, weights: Path, samples: int, views: int, log, sampler_flags: list[str] | None = None,
-             max_objects: int | None = None) -> dict:
+             max_objects: int | None = None, cloud: str = "view") -> dict:
     model = read_weights(weights)
     centre_m = model.grasp_centre.numpy() * SCALE_M
     folders = object_folders(data)[:max_objects]
@@ -86,7 +90,8 @@ def evaluate(data: Path, weights: Path, samples: int, views: int, log, sampler_f
                 e = energies_at_k0(model, ex)
                 scores[obj.category][0].append(e[ex.positive & ex.supported])
                 scores[obj.category][1].append(e[~ex.positive & ex.supported])
-                s = sample_and_label(folder, obj.views[v][0], samples, 1000 * i + v, weights, tmp, sampler_flags or [])
+                points = obj.views[v][0] if cloud == "view" else np.concatenate([w[0] for w in obj.views])
+                s = sample_and_label(folder, points, samples, 1000 * i + v, weights, tmp, sampler_flags or [])
                 for key, val in s.items():
                     sampling[obj.category][key] += val
             if (i + 1) % 10 == 0 or i + 1 == len(folders):
@@ -117,8 +122,9 @@ def evaluate(data: Path, weights: Path, samples: int, views: int, log, sampler_f
     return report
 
 
-def print_report(report: dict, file=sys.stdout) -> None:
-    print(f"{'':<12} {'AUC k=0':>8} {'AUC k=0':>8}")
+def print_report(report: dict, file=sys.stdout, cloud: str = "view") -> None:
+    print(f"{'':<12} {'AUC k=0':>8} {'AUC k=0':>8} {'':>13} | Langevin on the {'partial view' if cloud == 'view' else 'whole object'}",
+          file=file)
     print(f"{'category':<12} {'whole':>8} {'view':>8} {'pos':>6} {'neg':>6} | {'Langevin CF+FC':>14} {'best half':>10} "
           f"{'CF':>6} {'samples':>8}", file=file)
     for cat, r in report.items():
@@ -135,12 +141,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--samples", type=int, default=64, help="Langevin samples per view")
     ap.add_argument("--views", type=int, default=1, help="partial views per object")
     ap.add_argument("--objects", type=int, default=None, help="only the first N objects")
+    ap.add_argument("--cloud", choices=("view", "whole"), default="view",
+                    help="Langevin samples on one partial view (default) or on the whole object")
     ap.add_argument("--json", type=Path, default=None, help="also write the report here")
     ap.add_argument("sampler_flags", nargs="*", help="further `unidiff_bench sample` flags (after --)")
     args = ap.parse_args(argv)
     report = evaluate(args.data, args.weights, args.samples, args.views,
-                      lambda m: print(m, file=sys.stderr, flush=True), args.sampler_flags, args.objects)
-    print_report(report)
+                      lambda m: print(m, file=sys.stderr, flush=True), args.sampler_flags, args.objects, args.cloud)
+    print_report(report, cloud=args.cloud)
     if args.json:
         args.json.write_text(json.dumps(report, indent=1))
     return 0

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "support/support.hpp"
+#include "unidiff/diffusion/collision_guard.hpp"
 #include "unidiff/diffusion/langevin.hpp"
 #include "unidiff/diffusion/support_plane.hpp"
 #include "unidiff/energy/energy_cloud.hpp"
@@ -190,9 +191,94 @@ TEST(SupportPlane, KeepsSampledGrippersOutOfTheTableUnderAFlatBar) {
     return c;
   };
   const Counts without = count(sampleLangevin(energy(), P, nullptr, small(), 21));
-  const Counts with = count(sampleLangevin(energy(), P, nullptr, small(), 21, &guard));
+  const Counts with = count(sampleLangevin(energy(), P, nullptr, small(), 21, {&guard}));
   EXPECT_GE(with.clear, 40) << "without the barrier " << without.clear;
   EXPECT_LE(without.clear, 8);
   EXPECT_GE(with.grasps, 8) << "without the barrier " << without.grasps;
   EXPECT_GE(with.grasps, without.grasps + 6);
+}
+
+namespace {
+
+/// The parity cloud in metres (normalised units of 0.1 m about the origin) and that normalisation.
+std::vector<Eigen::Vector3d> cloudMetres() {
+  std::vector<Eigen::Vector3d> out;
+  for (long i = 0; i < cloud().cols(); ++i) out.push_back(cloud().col(i).cast<double>() * 0.1);
+  return out;
+}
+
+Normalisation unitNormalisation() {
+  Normalisation n;
+  n.scale = 0.1;
+  return n;
+}
+
+}  // namespace
+
+TEST(CollisionGuard, GradientMatchesFiniteDifferencesOnTheManifold) {
+  const CollisionGuard guard(cloudMetres(), GripperModel::loadDefault(), unitNormalisation(), CollisionGuardConfig());
+  std::mt19937_64 rng(9);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  std::uniform_int_distribution<long> pick(0, cloud().cols() - 1);
+  int active = 0, kinks = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    GraspPose H;
+    H.R = Eigen::Quaternionf(normal(rng), normal(rng), normal(rng), normal(rng)).normalized().toRotationMatrix();
+    // The grasp centre near a cloud point, so that some points are inside a box.
+    H.t = cloud().col(pick(rng)) + 0.1f * Eigen::Vector3f(normal(rng), normal(rng), normal(rng)) -
+          H.R * energy().weights().grasp_centre;
+    PoseTangent g;
+    const float e = guard.evaluate(H, &g);
+    if (e <= 0) continue;
+    ++active;
+    // B is smooth except where a point crosses a box face or has two nearest
+    // faces; a pose where halving the step changes the difference quotient is at such a kink.
+    auto fd = [&](int a, float h) {
+      PoseTangent d = PoseTangent::Zero();
+      d[a] = h;
+      return (guard.evaluate(applyTangent(H, d), nullptr) - guard.evaluate(applyTangent(H, -d), nullptr)) / (2 * h);
+    };
+    bool smooth = true;
+    for (int a = 0; a < 6; ++a) smooth = smooth && std::abs(fd(a, 2e-4f) - fd(a, 1e-4f)) < 1e-2f * std::max(1.0f, std::abs(fd(a, 1e-4f)));
+    if (!smooth) {
+      ++kinks;
+      continue;
+    }
+    for (int a = 0; a < 6; ++a) {
+      EXPECT_NEAR(g[a], fd(a, 1e-4f), 3e-2f * std::max(1.0f, std::abs(fd(a, 1e-4f)))) << "trial " << trial << " axis " << a;
+    }
+  }
+  EXPECT_GE(active - kinks, 10) << kinks << " of " << active << " poses at a kink";
+}
+
+TEST(CollisionGuard, MovesSamplesOffTheCloudWithoutLosingTheObject) {
+  // On the parity cloud (an ellipsoid shell and a ring), plain sampling on
+  // the shipped weights leaves most grippers holding cloud points in a box;
+  // with the barrier most hold none, and as many still have the cloud
+  // between their pads (centre within the far-field radius).
+  const EnergyCloud P(cloud());
+  const CollisionGuard guard(cloudMetres(), GripperModel::loadDefault(), unitNormalisation(), CollisionGuardConfig());
+  struct Counts {
+    int clear = 0, grasps = 0;
+  };
+  auto count = [&](const LangevinSamples& s) {
+    Counts c;
+    for (const GraspPose& H : s.poses) {
+      const bool clear = guard.pointsInside(H) == 0;
+      const float d = (cloud().colwise() - energy().centre(H)).colwise().norm().minCoeff();
+      c.clear += clear;
+      c.grasps += clear && d <= energy().info().far_radius;
+    }
+    return c;
+  };
+  const Counts without = count(sampleLangevin(energy(), P, nullptr, small(), 31));
+  const Counts with = count(sampleLangevin(energy(), P, nullptr, small(), 31, {&guard}));
+  EXPECT_GE(with.clear, without.clear + 10) << "without " << without.clear << ", with " << with.clear;
+  EXPECT_GE(with.grasps, without.grasps + 10) << "without " << without.grasps << ", with " << with.grasps;
+  // Off above k_max: a guard that never acts changes nothing.
+  CollisionGuardConfig never;
+  never.k_max = -1.0f;
+  const CollisionGuard idle(cloudMetres(), GripperModel::loadDefault(), unitNormalisation(), never);
+  EXPECT_EQ(sampleLangevin(energy(), P, nullptr, small(), 31, {&idle}).energy_object,
+            sampleLangevin(energy(), P, nullptr, small(), 31).energy_object);
 }

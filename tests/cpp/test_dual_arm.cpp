@@ -1,11 +1,12 @@
 // Dual-arm pair selection on hand-made cases: surface normals of an observed
 // cloud, contacts with sign-ambiguous normals, and the widest pair that is
-// collision-free and in force closure.
+// collision-free and in force closure, the two arms kept apart on the way.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
 #include "support/box_surface.hpp"
+#include "unidiff/collision/arm_pair.hpp"
 #include "unidiff/collision/gripper_collision_model.hpp"
 #include "unidiff/selection/dual_arm.hpp"
 
@@ -78,7 +79,7 @@ class WidestPair : public ::testing::Test {
   PairCandidate at(double y) const {
     const Isometry3 T = topGrasp(model.gripper(), Eigen::Vector3d(0, y, 0));
     const PadContacts pc = findPadContacts(model.gripper(), bar, T, model.gripper().widthMax(), contacts);
-    PairCandidate c{T, 0.0, pc.plus};
+    PairCandidate c{T, 0.0, pc.plus, std::nullopt};
     c.contacts.insert(c.contacts.end(), pc.minus.begin(), pc.minus.end());
     return c;
   }
@@ -123,4 +124,65 @@ TEST_F(WidestPair, GrippersTooCloseCollideAndNoPairIsLeft) {
   EXPECT_FALSE(choose({at(0.18)}, {at(-0.18)}, 0.5).has_value());
   EXPECT_EQ(counts.collision_free, 0);
   EXPECT_TRUE(choose({at(0.18)}, {at(-0.18)}, 0.01).has_value());
+}
+
+namespace {
+
+/// A top-down grasp (approach base -z) centred at `at`.
+Isometry3 downAt(const Eigen::Vector3d& at) {
+  Isometry3 T = Isometry3::Identity();
+  T.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  T.translation() = at;
+  return T;
+}
+
+/// `arm`'s motion to downAt(at) as the planner solves it (nullopt: unreachable).
+std::optional<ArmMotion> motionTo(const RobotModel& robot, Arm arm, const Eigen::Vector3d& at, const ArmCollider& links) {
+  KinematicsWorkspace ws(robot);
+  const auto sol = reachWithArm(robot, ws, arm, downAt(at), 0.10, SelectionConfig{}, &links);
+  if (!sol) return std::nullopt;
+  return ArmMotion{arm, robot.neutral(arm), sol->q_via, sol->q_pregrasp, sol->q_grasp};
+}
+
+}  // namespace
+
+TEST(ArmsMeet, ArmsReachingAcrossEachOtherMeetArmsOnTheirOwnSidesDoNot) {
+  const RobotModel robot = RobotModel::loadDefault();
+  pcl::PointCloud<pcl::PointXYZ> far_away;
+  far_away.push_back(pcl::PointXYZ(3.0f, 3.0f, 3.0f));
+  const ArmCollider links(robot, far_away, ArmColliderConfig{});
+  // Each arm in front of its own shoulder, 40 cm apart; then each reaching
+  // 15 cm across the robot's mid-plane, to the other arm's side.
+  const Eigen::Vector3d left_side(0.65, 0.20, -0.05), right_side(0.65, -0.20, -0.05);
+  const Eigen::Vector3d left_across(0.65, -0.15, -0.05), right_across(0.65, 0.15, -0.05);
+  const auto l_own = motionTo(robot, Arm::Left, left_side, links), r_own = motionTo(robot, Arm::Right, right_side, links);
+  const auto l_x = motionTo(robot, Arm::Left, left_across, links), r_x = motionTo(robot, Arm::Right, right_across, links);
+  ASSERT_TRUE(l_own && r_own && l_x && r_x);
+  EXPECT_FALSE(armsMeet(links, *l_own, *r_own));
+  const auto hit = armsMeet(links, *l_x, *r_x);
+  ASSERT_TRUE(hit);
+  EXPECT_NE(hit->find("left_"), std::string::npos) << *hit;
+  EXPECT_NE(hit->find(" against right_"), std::string::npos) << *hit;
+  ArmColliderConfig off;
+  off.enabled = false;
+  EXPECT_FALSE(armsMeet(ArmCollider(robot, far_away, off), *l_x, *r_x));
+
+  // The pair stage: the crossed pair has the lowest energy and grippers 30 cm
+  // apart, but its arms meet; the mixed pairs' grippers are 5 cm apart; the
+  // pair on their own sides is left.
+  const GripperCollisionModel model(GripperModel::loadDefault());
+  const std::vector<PairCandidate> left = {{downAt(left_across), -5.0, {}, l_x}, {downAt(left_side), 0.0, {}, l_own}};
+  const std::vector<PairCandidate> right = {{downAt(right_across), -5.0, {}, r_x}, {downAt(right_side), 0.0, {}, r_own}};
+  PairCounts counts;
+  const auto checked = lowestEnergyPair(left, right, model, 0.01, &counts, ArmPairCheck{&links});
+  ASSERT_TRUE(checked);
+  EXPECT_EQ(checked->left, 1u);
+  EXPECT_EQ(checked->right, 1u);
+  EXPECT_EQ(counts.visited, 4);
+  EXPECT_EQ(counts.arms_meet, 1);
+  EXPECT_EQ(counts.collision_free, 1);
+  const auto unchecked = lowestEnergyPair(left, right, model, 0.01, &counts);
+  ASSERT_TRUE(unchecked);
+  EXPECT_EQ(unchecked->left, 0u);
+  EXPECT_EQ(unchecked->right, 0u);
 }

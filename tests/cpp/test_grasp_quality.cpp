@@ -10,6 +10,8 @@
 #include "unidiff/selection/pad_contacts.hpp"
 #include "unidiff/selection/single_arm.hpp"
 #include "unidiff/collision/cloud_collider.hpp"
+#include "unidiff/collision/occlusion_shadow.hpp"
+#include "unidiff/common/error.hpp"
 #include "unidiff/robot/gripper.hpp"
 
 using namespace unidiff;
@@ -112,9 +114,26 @@ Candidate acrossThePlate(double dy) {
 }
 }  // namespace
 
-TEST(CentreBetweenPads, AnOffCentreGraspIsMovedUntilThePlateSitsMidwayBetweenThePads) {
+namespace {
+std::vector<Eigen::Vector3d> asVectors(const pcl::PointCloud<pcl::PointXYZ>& c) {
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& p : c.points) out.emplace_back(p.x, p.y, p.z);
+  return out;
+}
+/// Centring only, moving at most `max_shift`.
+PadPlacementConfig centring(double max_shift) {
+  PadPlacementConfig cfg;
+  cfg.max_shift = max_shift;
+  cfg.seen_side_cos = 0;
+  return cfg;
+}
+}  // namespace
+
+TEST(PlaceBetweenPads, AnOffCentreGraspIsMovedUntilThePlateSitsMidwayBetweenThePads) {
   const GripperModel gripper = GripperModel::loadDefault();
   const CloudCollider scene(GripperCollisionModel(gripper), plate(), CollisionConfig{});
+  const std::vector<Eigen::Vector3d> seen = asVectors(plate());
+  const Eigen::Vector3d above(0, 0, 1.0);  // the camera looks down the approach: no pad faces it
   // The pads' inner faces are 28.85 mm either side of the centre. 16 mm off,
   // the plate spans 10 .. 22 mm on one side: clear, but 6.85 mm from one pad
   // and 38.85 mm from the other. 26 mm off, a pad is in the plate.
@@ -127,18 +146,88 @@ TEST(CentreBetweenPads, AnOffCentreGraspIsMovedUntilThePlateSitsMidwayBetweenThe
   EXPECT_NEAR(span->second, 0.022, 1e-6);
   // At most 10 mm: nothing moves (the first is 16 mm off, the second centred).
   std::vector<Candidate> capped = c;
-  EXPECT_EQ(centreBetweenPads(capped, gripper, scene, 0.010), 0);
+  EXPECT_EQ(placeBetweenPads(capped, gripper, scene, seen, above, centring(0.010)), 0);
   EXPECT_TRUE(capped[0].T_base_grasp.isApprox(c[0].T_base_grasp));
   // At most 20 mm: the first moves onto the plate's mid-plane, turning not
   // at all. The third sees only the near face (the far one is in its pad), at
   // 20 mm: it moves there, out of the plate. The second was centred already.
-  std::vector<Candidate> moved = c;
-  EXPECT_EQ(centreBetweenPads(moved, gripper, scene, 0.020), 2);
-  EXPECT_NEAR(moved[0].T_base_grasp.translation().y(), 0.0, 1e-6);
-  EXPECT_TRUE(moved[0].T_base_grasp.linear().isApprox(c[0].T_base_grasp.linear()));
-  EXPECT_NEAR(moved[1].T_base_grasp.translation().y(), 0.0, 1e-6);
-  EXPECT_NEAR(moved[2].T_base_grasp.translation().y(), 0.006, 1e-6);
-  for (const Candidate& m : moved) EXPECT_FALSE(scene.collides(m.T_base_grasp, gripper.widthMax()));
+  // The default placement does the same here: the camera is square to the closing axis.
+  PadPlacementConfig by_default;
+  by_default.max_shift = 0.020;
+  for (const PadPlacementConfig& cfg : {centring(0.020), by_default}) {
+    std::vector<Candidate> moved = c;
+    EXPECT_EQ(placeBetweenPads(moved, gripper, scene, seen, above, cfg), 2);
+    EXPECT_NEAR(moved[0].T_base_grasp.translation().y(), 0.0, 1e-6);
+    EXPECT_TRUE(moved[0].T_base_grasp.linear().isApprox(c[0].T_base_grasp.linear()));
+    EXPECT_NEAR(moved[1].T_base_grasp.translation().y(), 0.0, 1e-6);
+    EXPECT_NEAR(moved[2].T_base_grasp.translation().y(), 0.006, 1e-6);
+    for (const Candidate& m : moved) EXPECT_FALSE(scene.collides(m.T_base_grasp, gripper.widthMax()));
+  }
+  // A target that ends 10 mm from the plate's mid-plane: the first and the
+  // third are on it and would leave it, so they stay.
+  std::vector<Candidate> kept = c;
+  const auto beside_the_plate = [](const Isometry3& T) { return T.translation().y() > 0.010; };
+  EXPECT_EQ(placeBetweenPads(kept, gripper, scene, seen, above, centring(0.020), beside_the_plate), 0);
+  for (std::size_t i = 0; i < c.size(); ++i) EXPECT_TRUE(kept[i].T_base_grasp.isApprox(c[i].T_base_grasp));
   std::vector<Candidate> off = c;
-  EXPECT_EQ(centreBetweenPads(off, gripper, scene, 0.0), 0);
+  EXPECT_EQ(placeBetweenPads(off, gripper, scene, seen, above, centring(0.0)), 0);
+}
+
+TEST(PlaceBetweenPads, ASlabSeenFromOneFaceGivesTheUnseenSideTheRestOfTheOpening) {
+  const GripperModel gripper = GripperModel::loadDefault();
+  const GripperCollisionModel model(gripper);
+  // A slab 40 mm thick, y from -34 to +6 mm (filled every 2 mm); the camera,
+  // 1 m along +y, sees the +y face only and casts the default 15 mm shadow
+  // behind it.
+  pcl::PointCloud<pcl::PointXYZ> seen_face, slab;
+  for (double x = -0.03; x <= 0.03 + 1e-9; x += 0.001) {
+    for (double z = -0.03; z <= 0.03 + 1e-9; z += 0.001) seen_face.push_back(pcl::PointXYZ(float(x), 0.006f, float(z)));
+  }
+  for (double x = -0.03; x <= 0.03 + 1e-9; x += 0.002)
+    for (double y = -0.034; y <= 0.006 + 1e-9; y += 0.002)
+      for (double z = -0.03; z <= 0.03 + 1e-9; z += 0.002) slab.push_back(pcl::PointXYZ(float(x), float(y), float(z)));
+  const Eigen::Vector3d camera(0, 1.0, 0);
+  const std::vector<Eigen::Vector3d> seen = asVectors(seen_face);
+  pcl::PointCloud<pcl::PointXYZ> occupied = seen_face;
+  occupied += occlusionShadow(seen, camera, ShadowConfig{});
+  const CloudCollider view(model, occupied, CollisionConfig{});
+  const CloudCollider truth(model, slab, CollisionConfig{});
+  // 10 mm to the unseen side of the seen face, across the slab: clear of it,
+  // the near pad 12.85 mm from the seen face, the far one 4.85 mm beyond the back.
+  const std::vector<Candidate> c = {acrossThePlate(-0.010)};
+  ASSERT_FALSE(view.collides(c[0].T_base_grasp, gripper.widthMax()));
+  ASSERT_FALSE(truth.collides(c[0].T_base_grasp, gripper.widthMax()));
+
+  // Centring puts the seen face and its shadow (y = -9 .. 6 mm) midway: the
+  // far pad's face at -30.4 mm, its body in the unseen back face.
+  std::vector<Candidate> centred = c;
+  EXPECT_EQ(placeBetweenPads(centred, gripper, view, seen, camera, centring(0.015)), 1);
+  EXPECT_NEAR(centred[0].T_base_grasp.translation().y(), -0.0015, 5e-4);
+  EXPECT_TRUE(truth.collides(centred[0].T_base_grasp, gripper.widthMax()));
+
+  // The closing axis points at the camera: the seen-side pad goes 6 mm
+  // beyond the seen face (its face at y = 12 mm, the centre 28.85 mm below),
+  // and the far pad has 11.7 mm to spare below the true back face.
+  std::vector<Candidate> placed = c;
+  EXPECT_EQ(placeBetweenPads(placed, gripper, view, seen, camera, PadPlacementConfig{}), 1);
+  EXPECT_NEAR(placed[0].T_base_grasp.translation().y(), 0.012 - gripper.widthMax() / 2, 1e-6);
+  EXPECT_TRUE(placed[0].T_base_grasp.linear().isApprox(c[0].T_base_grasp.linear()));
+  EXPECT_FALSE(truth.collides(placed[0].T_base_grasp, gripper.widthMax()));
+
+  // Seen from above the approach, the same grasp is centred.
+  std::vector<Candidate> from_above = c;
+  EXPECT_EQ(placeBetweenPads(from_above, gripper, view, seen, Eigen::Vector3d(0, 0, 1.0), PadPlacementConfig{}), 1);
+  EXPECT_TRUE(from_above[0].T_base_grasp.isApprox(centred[0].T_base_grasp));
+}
+
+TEST(PlaceBetweenPads, RejectsNegativeOrNonFiniteSettings) {
+  PadPlacementConfig ok;
+  EXPECT_NO_THROW(ok.validate());
+  for (auto bad : {+[](PadPlacementConfig& c) { c.max_shift = -0.01; },
+                   +[](PadPlacementConfig& c) { c.seen_side_cos = 1.5; },
+                   +[](PadPlacementConfig& c) { c.seen_clearance = std::nan(""); }}) {
+    PadPlacementConfig c;
+    bad(c);
+    EXPECT_THROW(c.validate(), InputError);
+  }
 }

@@ -34,6 +34,7 @@ struct PlannerConfig {
   ShadowConfig shadow;  ///< the unseen side behind P, occupied for the gripper check
   SelectionConfig selection;
   DualArmConfig dual;
+  StabilityConfig stability;  ///< force closure of the pads on the observed surface (both modes)
   PartHitConfig part_hit;
   GraspMethod method = GraspMethod::PartGuided;
 };

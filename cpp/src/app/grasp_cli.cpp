@@ -160,6 +160,7 @@ int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanne
   }
   cfg.collision.validate();
   cfg.shadow.validate();
+  cfg.selection.placement.validate();
   const std::filesystem::path out(o.out);
   requireOutputFolder(out);  // refuse bad output paths before any work
   if (!o.render.empty()) requireOutputFolder(o.render);

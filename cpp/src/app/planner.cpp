@@ -56,6 +56,26 @@ Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidate
   return out;
 }
 
+/// What the sampled grippers are kept off (CollisionGuard): the scene cloud
+/// within a gripper's length of the object (distractors, the table) and the
+/// camera's shadow behind the object.
+std::vector<Eigen::Vector3d> guardedPoints(const Cloud& scene, const std::vector<Eigen::Vector3d>& object,
+                                           const Camera& camera, const PlannerConfig& cfg) {
+  Eigen::AlignedBox3d box;
+  for (const auto& p : object) box.extend(p);
+  std::vector<Eigen::Vector3d> out;
+  if (box.isEmpty()) return out;
+  const Eigen::Vector3d reach = Eigen::Vector3d::Constant(0.15);
+  const Eigen::AlignedBox3d near(box.min() - reach, box.max() + reach);
+  for (const auto& p : scene.points) {
+    const Eigen::Vector3d x(p.x, p.y, p.z);
+    if (x.allFinite() && near.contains(x)) out.push_back(x);
+  }
+  for (const auto& p : occlusionShadow(object, camera.T_base_camera.translation(), cfg.shadow).points)
+    out.emplace_back(p.x, p.y, p.z);
+  return out;
+}
+
 /// What the candidates' grippers are checked against: the scene cloud plus
 /// the camera's shadow behind the object, cropped to where the grippers are
 /// or may be centred to.
@@ -64,7 +84,7 @@ CloudCollider occupiedSpace(const GripperCollisionModel& model, const Cloud& sce
                             const Camera& camera, const PlannerConfig& cfg) {
   Cloud occupied = scene;
   occupied += occlusionShadow(object, camera.T_base_camera.translation(), cfg.shadow);
-  return CloudCollider(model, cropToGrippers(occupied, candidates, model.gripper(), cfg.selection.max_centring),
+  return CloudCollider(model, cropToGrippers(occupied, candidates, model.gripper(), cfg.selection.placement.max_shift),
                        cfg.collision);
 }
 
@@ -99,7 +119,8 @@ double halfDiagonal(const std::vector<Eigen::Vector3d>& points) {
 GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object,
                                            const Cloud& target, const std::optional<Plane>& table,
                                            const Normalisation& norm, const PlannerConfig& cfg,
-                                           std::uint64_t seed, bool on_target_only) const {
+                                           std::uint64_t seed, bool on_target_only,
+                                           const CollisionGuard* collision) const {
   const EnergyModelInfo& info = energy_.info();
   const EnergyCloud Pt = EnergyCloud::prepare(target, norm, info);
   const bool guided = cfg.method == GraspMethod::PartGuided;
@@ -107,9 +128,11 @@ GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vect
   if (cfg.diffusion.support.enabled && table && standsOn(object, *table)) {
     support.emplace(table->normal, table->offset, gripper(), norm, cfg.diffusion.support);
   }
-  const LangevinSamples s = sampleLangevin(energy_, P, guided ? &Pt : nullptr, cfg.diffusion, seed,
-                                           support ? &*support : nullptr);
+  std::vector<const SamplingGuard*> guards = {collision};
+  if (support) guards.push_back(&*support);
+  const LangevinSamples s = sampleLangevin(energy_, P, guided ? &Pt : nullptr, cfg.diffusion, seed, guards);
   Sampled out;
+  out.target = Pt;
   out.all.resize(s.poses.size());
   for (std::size_t i = 0; i < s.poses.size(); ++i) {
     SampledGrasp& a = out.all[i];
@@ -123,6 +146,40 @@ GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vect
     out.candidates.push_back({a.T_base_grasp, a.energy, guided ? s.energy_part[i] : 0.0});
   }
   return out;
+}
+
+std::optional<CollisionGuard> GraspPlanner::collisionGuard(const GroundedScene& g,
+                                                         const std::vector<Eigen::Vector3d>& object,
+                                                         const Normalisation& norm, const Camera& camera,
+                                                         const PlannerConfig& cfg) const {
+  if (!cfg.diffusion.collision.enabled) return std::nullopt;
+  return CollisionGuard(guardedPoints(g.scene, object, camera, cfg), gripper(), norm, cfg.diffusion.collision);
+}
+
+long GraspPlanner::markStable(std::vector<Candidate>& candidates, const std::vector<Eigen::Vector3d>& object,
+                              const Camera& camera, const PlannerConfig& cfg) const {
+  const SurfacePoints surface = estimateSurface(object, camera.T_base_camera.translation(), cfg.stability.normal_radius);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : object) centroid += p;
+  if (!object.empty()) centroid /= static_cast<double>(object.size());
+  const double length = halfDiagonal(object);
+  long n = 0;
+  for (Candidate& c : candidates) {
+    c.stable = holdsAlone(gripper(), surface, c.T_base_grasp, centroid, length, cfg.stability);
+    n += c.stable;
+  }
+  return n;
+}
+
+int GraspPlanner::place(Sampled& s, const EnergyCloud& P, const CloudCollider& occupied,
+                        const std::vector<Eigen::Vector3d>& object, const Normalisation& norm, const Camera& camera,
+                        const PlannerConfig& cfg) const {
+  const float scale = static_cast<float>(energy_.info().scale_m);
+  const auto on_target = [&](const Isometry3& T) {
+    return landsOnPart(norm.toUnits(T * gripper().graspCentre()), P.points(), s.target.points(), scale, cfg.part_hit);
+  };
+  return placeBetweenPads(s.candidates, gripper(), occupied, object, camera.T_base_camera.translation(),
+                          cfg.selection.placement, on_target);
 }
 
 GraspResult GraspPlanner::graspResult(const Candidate& c, const ArmSolution& sol, const Camera& camera,
@@ -153,13 +210,18 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   const Normalisation norm = Normalisation::fromObject(g.object, energy_.info().scale_m);
   const EnergyCloud P = EnergyCloud::prepare(g.object, norm, energy_.info());
   const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
-  Sampled s = sample(P, object, g.parts.front(), g.table, norm, cfg, seed, cfg.method == GraspMethod::Filter);
+  const bool on_part_only = cfg.method == GraspMethod::Filter ||
+                            (cfg.method == GraspMethod::PartGuided && cfg.selection.on_part_only);
+  const std::optional<CollisionGuard> guard = collisionGuard(g, object, norm, camera, cfg);
+  Sampled s = sample(P, object, g.parts.front(), g.table, norm, cfg, seed, on_part_only, guard ? &*guard : nullptr);
   timer.mark("diffusion");
   const std::vector<Candidate>& candidates = s.candidates;
   const CloudCollider scene = occupiedSpace(collision_model_, g.scene, object, candidates, camera, cfg);
   timer.mark("scene_collider");
-  const int centred = centreBetweenPads(s.candidates, gripper(), scene, cfg.selection.max_centring);
+  const int centred = place(s, P, scene, object, norm, camera, cfg);
   timer.mark("centring");
+  const long stable = cfg.selection.prefer_stable ? markStable(s.candidates, object, camera, cfg) : 0;
+  timer.mark("stability");
   const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links, &gripper());
   timer.mark("arm_collider");
   const SingleArmSelection sel =
@@ -168,16 +230,17 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
 
   r.candidates.emplace_back("samples", static_cast<long long>(s.all.size()));
   r.candidates.emplace_back("on_part", s.on_part);
-  r.candidates.emplace_back(cfg.method == GraspMethod::Filter ? "on_part_squeezed" : "squeezed",
+  r.candidates.emplace_back(on_part_only ? "on_part_squeezed" : "squeezed",
                             static_cast<long long>(candidates.size()));
   r.candidates.emplace_back("centred", centred);
+  if (cfg.selection.prefer_stable) r.candidates.emplace_back("stable", stable);
   r.candidates.emplace_back("collision_free", sel.collision_free);
   r.candidates.emplace_back("ik_tried", sel.ik_tried);
   r.candidates.emplace_back("chosen", sel.chosen ? 1 : 0);
   if (samples) *samples = std::move(s.all);
   if (!sel.chosen) {
     r.status = ResultStatus::NoGrasp;
-    r.reason = candidates.empty()            ? (cfg.method == GraspMethod::Filter
+    r.reason = candidates.empty()            ? (on_part_only
                                                     ? "no sample on the part has something to squeeze between its pads"
                                                     : "no sample has something to squeeze between its pads")
                : sel.collision_free == 0    ? "every candidate collides with the scene"
@@ -200,24 +263,27 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   const bool baseline = cfg.method == GraspMethod::RandomRegions;
   const Regions regions = baseline ? randomFpsKnnRegions(g.object, cfg.dual.baseline_region_points, seed) : *g.regions;
   const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
-  Sampled left = sample(P, object, regions.left, g.table, norm, per_arm, regionSeed(seed, 0), cfg.dual.on_region_only);
-  Sampled right = sample(P, object, regions.right, g.table, norm, per_arm, regionSeed(seed, 1), cfg.dual.on_region_only);
+  const std::optional<CollisionGuard> guard = collisionGuard(g, object, norm, camera, cfg);
+  const CollisionGuard* guard_ptr = guard ? &*guard : nullptr;
+  Sampled left = sample(P, object, regions.left, g.table, norm, per_arm, regionSeed(seed, 0), cfg.dual.on_region_only,
+                        guard_ptr);
+  Sampled right = sample(P, object, regions.right, g.table, norm, per_arm, regionSeed(seed, 1), cfg.dual.on_region_only,
+                         guard_ptr);
   timer.mark("diffusion");
 
   std::vector<Candidate> both = left.candidates;
   both.insert(both.end(), right.candidates.begin(), right.candidates.end());
   const CloudCollider scene = occupiedSpace(collision_model_, g.scene, object, both, camera, cfg);
   timer.mark("scene_collider");
-  const int centred = centreBetweenPads(left.candidates, gripper(), scene, cfg.selection.max_centring) +
-                      centreBetweenPads(right.candidates, gripper(), scene, cfg.selection.max_centring);
+  const int centred = place(left, P, scene, object, norm, camera, cfg) + place(right, P, scene, object, norm, camera, cfg);
   timer.mark("centring");
   const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links, &gripper());
   timer.mark("arm_collider");
-  const SurfacePoints surface = estimateSurface(object, camera.T_base_camera.translation(), cfg.dual.normal_radius);
+  const SurfacePoints surface = estimateSurface(object, camera.T_base_camera.translation(), cfg.stability.normal_radius);
   timer.mark("surface_normals");
   const DualArmSelection sel = selectDualArm(left.candidates, right.candidates, scene, surface, halfDiagonal(object),
-                                             robot_, gripper().pregraspDistance(), cfg.selection, cfg.dual, !baseline,
-                                             &arm_links);
+                                             robot_, gripper().pregraspDistance(), cfg.selection, cfg.dual,
+                                             cfg.stability, !baseline, &arm_links);
   timer.mark("selection");
 
   const std::pair<const char*, const Sampled*> arms[] = {{"left", &left}, {"right", &right}};
@@ -235,6 +301,7 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   r.candidates.emplace_back("centred", centred);
   r.candidates.emplace_back("pairs", sel.pairs.pairs);
   r.candidates.emplace_back("pairs_visited", sel.pairs.visited);
+  r.candidates.emplace_back("pairs_arms_meet", sel.pairs.arms_meet);
   r.candidates.emplace_back("pairs_collision_free", sel.pairs.collision_free);
   r.candidates.emplace_back("chosen", sel.pair ? 1 : 0);
   if (samples) {
@@ -252,7 +319,8 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
                  : empty->collision_free == 0 ? "every " + side + "-region candidate collides with the scene"
                                               : "no " + side + "-region candidate is reachable by the " + side + " arm";
     } else {
-      r.reason = sel.pairs.collision_free == 0 ? "every candidate pair of grippers collides"
+      r.reason = sel.pairs.collision_free == 0 ? (sel.pairs.arms_meet > 0 ? "every candidate pair of grippers or arms collides"
+                                                                          : "every candidate pair of grippers collides")
                                                : "no collision-free pair holds the object in force closure";
     }
     return;
@@ -264,7 +332,7 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
                  {"regions", toString(regions.split)},
                  {"pair_epsilon", p.epsilon},
                  {"pair_distance_m", p.distance},
-                 {"friction", cfg.dual.force_closure.friction}};
+                 {"friction", cfg.stability.force_closure.friction}};
   r.status = ResultStatus::Ok;
 }
 

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Core>
 
@@ -113,8 +114,15 @@ int runSampleTool(const SampleToolOptions& o, std::ostream& out) {
   EnergyCloud part;
   if (!o.part.empty()) part = EnergyCloud::prepare(toCloud(readPoints(o.part)), norm, energy.info());
   if (!o.part.empty() && part.size() == 0) throw InputError(o.part.string(), "the part cloud is empty");
+  std::optional<CollisionGuard> guard;
+  if (o.collision_guard) {
+    std::vector<Eigen::Vector3d> points;
+    for (const auto& p : P.points) points.emplace_back(p.x, p.y, p.z);
+    guard.emplace(points, GripperModel::loadDefault(), norm, o.langevin.collision);
+  }
   const auto t0 = Clock::now();
-  const LangevinSamples s = sampleLangevin(energy, object, o.part.empty() ? nullptr : &part, o.langevin, o.seed);
+  const LangevinSamples s = sampleLangevin(energy, object, o.part.empty() ? nullptr : &part, o.langevin, o.seed,
+                                           {guard ? &*guard : nullptr});
   const double dt = seconds(t0, Clock::now());
   std::vector<float> T(16 * s.poses.size(), 0.0f);
   for (std::size_t i = 0; i < s.poses.size(); ++i) {
@@ -127,7 +135,8 @@ int runSampleTool(const SampleToolOptions& o, std::ostream& out) {
   }
   writeNpyFloat32(o.out, T, {s.poses.size(), 4, 4});
   writeNpyFloat32(o.out.string() + ".energy.npy", s.energy_object, {s.poses.size()});
-  out << "sampled " << s.poses.size() << " grasps (" << (o.part.empty() ? "unconstrained" : "part-guided") << ", "
+  out << "sampled " << s.poses.size() << " grasps (" << (o.part.empty() ? "unconstrained" : "part-guided")
+      << (guard ? ", collision barrier" : "") << ", "
       << s.evaluations << " pose evaluations) in " << dt * 1e3 << " ms -> " << o.out.string() << '\n';
   return 0;
 }

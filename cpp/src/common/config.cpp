@@ -59,6 +59,10 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   addd("support", d.support.enabled, "keep the grippers above the table plane while sampling (a barrier on the energy)");
   addd("support-margin", d.support.margin_m, "m; gripper points are pushed up until this far above the table plane");
   addd("support-weight", d.support.weight, "stiffness of the table barrier (per (0.1 m)^2)");
+  addd("collision", d.collision.enabled, "keep the open grippers off the scene points and the shadow while sampling (a barrier)");
+  addd("collision-margin", d.collision.margin_m, "m; the gripper boxes are grown by this in that barrier");
+  addd("collision-weight", d.collision.weight, "stiffness of the collision barrier (per (0.1 m)^2)");
+  addd("collision-k", d.collision.k_max, "the collision barrier acts from this noise level down (1 = always)");
 
   auto addc = adder("collision", "Collision (gripper against the scene cloud)");
   addc("point-radius", cfg.collision.point_radius, "m; each scene point is a sphere of this radius");
@@ -69,8 +73,16 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
 
   auto adds = adder("selection", "Selection (reachability, part hit)");
   adds("max-ik-candidates", cfg.selection.max_ik_candidates, "IK is tried on at most this many collision-free grasps");
-  adds("max-centring", cfg.selection.max_centring,
-       "m; grasps are centred between their pads on the scene and its shadow when that moves them at most this (0 = off)");
+  adds("max-centring", cfg.selection.placement.max_shift,
+       "m; grasps are placed between their pads (centred, or one-sided) when that moves them at most this (0 = off)");
+  adds("seen-side-cos", cfg.selection.placement.seen_side_cos,
+       "a closing axis this aligned (cos) with the camera ray has a seen and an unseen pad (0 = always centre)");
+  adds("seen-clearance", cfg.selection.placement.seen_clearance,
+       "m; there, the seen-side pad is put this far from the seen surface, the rest of the opening left to the unseen side");
+  adds("on-part-only", cfg.selection.on_part_only,
+       "part-guided single-arm: keep only grasps whose centre lands on Pt (0/1)");
+  adds("prefer-stable", cfg.selection.prefer_stable,
+       "single-arm: try grasps in force closure on the observed surface first (0/1)");
   adds("min-squeeze", cfg.selection.min_squeeze, "m; what lies between the pads must be this much wider than their closed gap");
   adds("ik-restarts", cfg.selection.ik.max_restarts, "random IK restarts per solve (of the grasp; the pre-grasp starts from it)");
   adds("max-approach-joint-move", cfg.selection.max_approach_joint_move,
@@ -87,10 +99,14 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   addu("max-energy", u.max_energy, "delta: a grasp is kept when E(H,0,P) and E(H,0,Pt_i) are both below it");
   addu("pair-candidates", u.pair_candidates, "reachable grasps kept per arm before pairing");
   addu("max-ik-candidates", u.max_ik_candidates, "IK is tried on at most this many grasps per arm");
-  addu("normal-radius", u.normal_radius, "m; neighbourhood of the surface normals of P (contacts)");
   addu("baseline-region-points", u.baseline_region_points, "points per region of --method random-regions (FPS centre + KNN)");
-  addu("friction", u.force_closure.friction, "friction coefficient at the pads (force closure)");
-  addu("min-epsilon", u.force_closure.min_epsilon, "the pair is in force closure when its Ferrari-Canny epsilon exceeds this");
+
+  StabilityConfig& q = cfg.stability;
+  auto addq = adder("stability", "Stability (force closure on the observed surface)");
+  addq("normal-radius", q.normal_radius, "m; neighbourhood of the surface normals of P (contacts)");
+  addq("friction", q.force_closure.friction, "friction coefficient at the pads");
+  addq("min-epsilon", q.force_closure.min_epsilon,
+       "in force closure when the Ferrari-Canny epsilon exceeds this (a pair's four pads, one gripper's two)");
 }
 
 }  // namespace unidiff

@@ -27,7 +27,8 @@ void clip(PoseTangent& phi, float max_t, float max_w) {
 }  // namespace
 
 LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& object, const EnergyCloud* part,
-                               const LangevinConfig& cfg, std::uint64_t seed, const SupportPlaneGuard* support) {
+                               const LangevinConfig& cfg, std::uint64_t seed,
+                               const std::vector<const SamplingGuard*>& guards) {
   if (cfg.samples <= 0 || cfg.annealed_steps < 0 || cfg.refine_steps < 0) {
     throw std::invalid_argument("sampleLangevin: samples must be positive and step counts non-negative");
   }
@@ -55,7 +56,7 @@ LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& obj
     part = &part_cloud;
   }
   std::vector<float> e_obj, e_part;
-  std::vector<PoseTangent> g_obj, g_part;
+  std::vector<PoseTangent> g_obj, g_part, g_guard(n);
   auto step = [&](float k, float c, float noise) {
     energy.evaluate(object, out.poses, k, e_obj, &g_obj);
     out.evaluations += cfg.samples;
@@ -64,11 +65,23 @@ LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& obj
       out.evaluations += cfg.samples;
     }
     const float sq = std::sqrt(c) * noise;
-    PoseTangent g_support = PoseTangent::Zero();
+    std::vector<const SamplingGuard*> active;
+    for (const SamplingGuard* guard : guards)
+      if (guard && guard->activeAt(k)) active.push_back(guard);
+    // The guards' gradients in parallel (no random draws there), the updates in order.
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < static_cast<long>(n); ++i) {
+      PoseTangent& sum = g_guard[static_cast<std::size_t>(i)];
+      sum.setZero();
+      PoseTangent g;
+      for (const SamplingGuard* guard : active) {
+        guard->evaluate(out.poses[static_cast<std::size_t>(i)], &g);
+        sum += g;
+      }
+    }
     for (std::size_t i = 0; i < n; ++i) {
       const PoseTangent& g = (part && e_part[i] > e_obj[i]) ? g_part[i] : g_obj[i];
-      if (support) support->evaluate(out.poses[i], &g_support);
-      PoseTangent phi = -0.5f * c * (g + g_support);
+      PoseTangent phi = -0.5f * c * (g + g_guard[i]);
       if (sq > 0.0f)
         for (int a = 0; a < 6; ++a) phi[a] += sq * normal(rng);
       clip(phi, cfg.max_translation, cfg.max_rotation);

@@ -52,7 +52,7 @@ namespace {
 template <class Order, class Accept>
 std::optional<PairChoice> firstPair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
                                     const GripperCollisionModel& model, double clearance, PairCounts* counts,
-                                    Order order, Accept accept) {
+                                    const ArmPairCheck& arms, Order order, Accept accept) {
   PairCounts local;
   PairCounts& n = counts ? *counts : local;
   n = {};
@@ -73,6 +73,12 @@ std::optional<PairChoice> firstPair(const std::vector<PairCandidate>& left, cons
     ga.place(left[p.left].T_base_grasp, open);
     gb.place(right[p.right].T_base_grasp, open);
     if (grippersCollide(ga, gb, clearance)) continue;
+    const auto& ma = left[p.left].motion;
+    const auto& mb = right[p.right].motion;
+    if (arms.links && ma && mb && armsMeet(*arms.links, *ma, *mb, arms.sample_step)) {
+      ++n.arms_meet;
+      continue;
+    }
     ++n.collision_free;
     if (accept(p)) return p;
   }
@@ -90,19 +96,21 @@ double pairEpsilon(const PairCandidate& a, const PairCandidate& b, const Eigen::
 }  // namespace
 
 std::optional<PairChoice> lowestEnergyPair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
-                                           const GripperCollisionModel& model, double clearance, PairCounts* counts) {
+                                           const GripperCollisionModel& model, double clearance, PairCounts* counts,
+                                           const ArmPairCheck& arms) {
   auto energy = [&](const PairChoice& p) { return left[p.left].energy + right[p.right].energy; };
   return firstPair(
-      left, right, model, clearance, counts, [&](const PairChoice& x, const PairChoice& y) { return energy(x) < energy(y); },
+      left, right, model, clearance, counts, arms, [&](const PairChoice& x, const PairChoice& y) { return energy(x) < energy(y); },
       [](PairChoice&) { return true; });
 }
 
 std::optional<PairChoice> widestStablePair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
                                            const GripperCollisionModel& model, double clearance,
                                            const Eigen::Vector3d& centre, double characteristic_length,
-                                           const ForceClosureConfig& fc, PairCounts* counts) {
+                                           const ForceClosureConfig& fc, PairCounts* counts,
+                                           const ArmPairCheck& arms) {
   return firstPair(
-      left, right, model, clearance, counts, [](const PairChoice& x, const PairChoice& y) { return x.distance > y.distance; },
+      left, right, model, clearance, counts, arms, [](const PairChoice& x, const PairChoice& y) { return x.distance > y.distance; },
       [&](PairChoice& p) {
         p.epsilon = pairEpsilon(left[p.left], right[p.right], centre, characteristic_length, fc);
         return p.epsilon > fc.min_epsilon;
@@ -112,7 +120,8 @@ std::optional<PairChoice> widestStablePair(const std::vector<PairCandidate>& lef
 DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::vector<Candidate>& right,
                                const CloudCollider& scene, const SurfacePoints& object, double characteristic_length,
                                const RobotModel& robot, double pregrasp_distance, const SelectionConfig& selection,
-                               const DualArmConfig& cfg, bool widest, const ArmCollider* arm_links) {
+                               const DualArmConfig& cfg, const StabilityConfig& stability, bool widest,
+                               const ArmCollider* arm_links) {
   // IK dominates the per-arm pruning and the arms are independent: one thread each.
   Kept kept[2];
   const std::vector<Candidate>* side[2] = {&left, &right};
@@ -128,11 +137,12 @@ DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::ve
   const GripperModel& gripper = scene.model().gripper();
   std::vector<PairCandidate> offered[2];
   for (int a = 0; a < 2; ++a) {
-    for (std::size_t i : kept[a].index) {
-      const Isometry3& T = (*side[a])[i].T_base_grasp;
-      const PadContacts pc = findPadContacts(gripper, object, T, gripper.widthMax(), cfg.contacts);
-      PairCandidate c{T, (*side[a])[i].energy, pc.plus};
-      c.contacts.insert(c.contacts.end(), pc.minus.begin(), pc.minus.end());
+    for (std::size_t k = 0; k < kept[a].index.size(); ++k) {
+      const Candidate& grasp = (*side[a])[kept[a].index[k]];
+      PairCandidate c{grasp.T_base_grasp, grasp.energy, padContacts(gripper, object, grasp.T_base_grasp, stability),
+                      std::nullopt};
+      const ArmSolution& sol = kept[a].solution[k];
+      c.motion = ArmMotion{sol.arm, robot.neutral(sol.arm), sol.q_via, sol.q_pregrasp, sol.q_grasp};
       offered[a].push_back(std::move(c));
     }
   }
@@ -141,14 +151,15 @@ DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::ve
   if (object.size() > 0) centroid /= static_cast<double>(object.size());
 
   const double clearance = scene.config().dual_clearance;
+  const ArmPairCheck arms{arm_links, selection.approach.sample_step};
   const auto choice = widest ? widestStablePair(offered[0], offered[1], scene.model(), clearance, centroid,
-                                                characteristic_length, cfg.force_closure, &out.pairs)
-                             : lowestEnergyPair(offered[0], offered[1], scene.model(), clearance, &out.pairs);
+                                                characteristic_length, stability.force_closure, &out.pairs, arms)
+                             : lowestEnergyPair(offered[0], offered[1], scene.model(), clearance, &out.pairs, arms);
   if (choice) {
     // The baseline's rule ignores force closure; its pair's epsilon is still measured, for comparison.
     const double epsilon = widest ? choice->epsilon
                                   : pairEpsilon(offered[0][choice->left], offered[1][choice->right], centroid,
-                                                characteristic_length, cfg.force_closure);
+                                                characteristic_length, stability.force_closure);
     out.pair = DualArmPair{kept[0].index[choice->left], kept[1].index[choice->right], kept[0].solution[choice->left],
                            kept[1].solution[choice->right], epsilon, choice->distance};
   }

@@ -7,6 +7,8 @@
 #include <tuple>
 #include <utility>
 
+#include "unidiff/common/error.hpp"
+
 namespace unidiff {
 
 std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorkspace& ws, Arm arm,
@@ -60,7 +62,11 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
   SingleArmSelection out;
   std::vector<std::size_t> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return candidates[a].energy < candidates[b].energy; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const Candidate &x = candidates[a], &y = candidates[b];
+    if (cfg.prefer_stable && x.stable != y.stable) return x.stable;
+    return x.energy < y.energy;
+  });
   const double open = scene.model().gripper().widthMax();
   std::vector<std::size_t> clear;
   for (std::size_t i : order)
@@ -106,22 +112,53 @@ std::optional<double> closingExtent(const GripperModel& gripper, const std::vect
   return span->second - span->first;
 }
 
-int centreBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gripper, const CloudCollider& scene,
-                      double max_shift) {
-  if (!(max_shift > 0)) return 0;
-  int moved = 0;
+void PadPlacementConfig::validate() const {
+  if (!(std::isfinite(max_shift) && max_shift >= 0))
+    throw InputError("PadPlacementConfig.max_shift", "must be a finite length >= 0 m");
+  if (!(seen_side_cos >= 0 && seen_side_cos <= 1))
+    throw InputError("PadPlacementConfig.seen_side_cos", "must lie in [0, 1]");
+  if (!(std::isfinite(seen_clearance) && seen_clearance >= 0))
+    throw InputError("PadPlacementConfig.seen_clearance", "must be a finite length >= 0 m");
+}
+
+int placeBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gripper, const CloudCollider& occupied,
+                     const std::vector<Eigen::Vector3d>& seen, const Eigen::Vector3d& camera_centre,
+                     const PadPlacementConfig& cfg, const std::function<bool(const Isometry3&)>& on_target) {
+  if (!(cfg.max_shift > 0)) return 0;
+  const double pad_face = gripper.widthMax() / 2;  // |y| of the open pads' faces
+  // The grasp moved by `shift` along its y, if that is allowed, clear, and
+  // still on the target when `stay` (it was there).
+  auto moved = [&](const Candidate& c, double shift, bool stay) -> std::optional<Isometry3> {
+    if (std::abs(shift) > cfg.max_shift || std::abs(shift) < 1e-4) return std::nullopt;
+    Isometry3 T = c.T_base_grasp;
+    T.translation() += c.T_base_grasp.linear().col(1) * shift;
+    if (stay && !on_target(T)) return std::nullopt;
+    if (occupied.collides(T, gripper.widthMax())) return std::nullopt;
+    return T;
+  };
+  int count = 0;
   for (Candidate& c : candidates) {
-    const auto span = closingSpan(gripper, scene.points(), c.T_base_grasp);
-    if (!span) continue;
-    const double mid = 0.5 * (span->first + span->second);
-    if (std::abs(mid) > max_shift || std::abs(mid) < 1e-4) continue;  // too far, or centred already
-    Isometry3 centred = c.T_base_grasp;
-    centred.translation() += c.T_base_grasp.linear().col(1) * mid;
-    if (scene.collides(centred, gripper.widthMax())) continue;
-    c.T_base_grasp = centred;
-    ++moved;
+    const bool stay = on_target && on_target(c.T_base_grasp);
+    std::optional<Isometry3> placed;
+    const Eigen::Vector3d to_camera = (camera_centre - c.T_base_grasp.translation()).normalized();
+    const double facing = to_camera.dot(c.T_base_grasp.linear().col(1));
+    if (cfg.seen_side_cos > 0 && std::abs(facing) >= cfg.seen_side_cos) {
+      if (const auto span = closingSpan(gripper, seen, c.T_base_grasp)) {
+        // The pad on the camera's side (+y when facing > 0) ends seen_clearance beyond the seen extreme there.
+        const double side = facing > 0 ? 1.0 : -1.0;
+        const double extreme = side > 0 ? span->second : span->first;
+        placed = moved(c, extreme - side * (pad_face - cfg.seen_clearance), stay);
+      }
+    }
+    if (!placed) {
+      if (const auto span = closingSpan(gripper, occupied.points(), c.T_base_grasp))
+        placed = moved(c, 0.5 * (span->first + span->second), stay);
+    }
+    if (!placed) continue;
+    c.T_base_grasp = *placed;
+    ++count;
   }
-  return moved;
+  return count;
 }
 
 double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp) {

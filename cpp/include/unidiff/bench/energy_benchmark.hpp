@@ -29,6 +29,7 @@ struct SampleToolOptions {
   std::filesystem::path out;      ///< grasps (.npy, N x 4 x 4, metres, the clouds' frame)
   LangevinConfig langevin;
   std::uint64_t seed = 0;
+  bool collision_guard = false;  ///< follow the collision barrier on P too (langevin.collision), as the planner does
 };
 
 /// Langevin sampling on clouds from files; writes the poses and, beside

@@ -66,6 +66,7 @@ class ArmCollider {
 
   /// Every link capsule of `arm` at `q`, shoulder first.
   std::vector<LinkCapsule> capsules(Arm arm, const ArmJoints& q) const;
+  bool enabled() const { return cfg_.enabled; }
   /// The robot's body boxes the arm links are checked against.
   const std::vector<BodyBox>& body() const { return body_; }
 

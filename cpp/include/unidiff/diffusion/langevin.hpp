@@ -5,14 +5,16 @@
 // update phi = -(c/2) dE/dphi + sqrt(c) * noise * z is applied as
 // t <- t + dt, R <- exp(dw) R. Unconstrained: the energy on P. Part-guided:
 // each sample follows the gradient of the larger of E(H,k,P) and E(H,k,Pt).
-// With a support plane, every step also follows the gradient of a barrier
-// that keeps the gripper above it (support_plane.hpp).
+// Every step also follows the gradient of the guards active at its noise
+// level: barriers that keep the gripper above the plane the object rests on
+// (support_plane.hpp) and off the points it would hit (collision_guard.hpp).
 // Batched over all samples at once (the energy splits them over the cores);
 // the random draws are serial, so a seed gives the same samples on any
 // thread count.
 #include <cstdint>
 #include <vector>
 
+#include "unidiff/diffusion/collision_guard.hpp"
 #include "unidiff/diffusion/support_plane.hpp"
 #include "unidiff/energy/grasp_energy.hpp"
 
@@ -36,6 +38,7 @@ struct LangevinConfig {
   float max_translation = 0.3f;  ///< clip of one translation step (normalised units)
   float max_rotation = 0.5f;     ///< clip of one rotation step (rad)
   SupportPlaneConfig support;    ///< the barrier above the plane the object rests on, where one is known
+  CollisionGuardConfig collision;  ///< the barrier off the scene points and the camera's shadow
 };
 
 struct LangevinSamples {
@@ -46,10 +49,10 @@ struct LangevinSamples {
 };
 
 /// Samples cfg.samples grasps. `part` null: unconstrained on `object`; else
-/// part-guided. `support`: the barrier to add (null: none; cfg.support is
-/// for whoever builds it).
+/// part-guided. `guards`: the barriers to add (none by default; cfg.support
+/// and cfg.collision are for whoever builds them).
 LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& object, const EnergyCloud* part,
                                const LangevinConfig& cfg, std::uint64_t seed,
-                               const SupportPlaneGuard* support = nullptr);
+                               const std::vector<const SamplingGuard*>& guards = {});
 
 }  // namespace unidiff

@@ -14,6 +14,7 @@
 
 #include "unidiff/common/transform.hpp"
 #include "unidiff/energy/energy_cloud.hpp"
+#include "unidiff/diffusion/sampling_guard.hpp"
 #include "unidiff/energy/grasp_energy.hpp"
 #include "unidiff/robot/gripper.hpp"
 
@@ -27,15 +28,14 @@ struct SupportPlaneConfig {
   float weight = 400.0f;
 };
 
-class SupportPlaneGuard {
+class SupportPlaneGuard : public SamplingGuard {
  public:
   /// The plane n . x + d = 0 (base frame, metres, n towards free space), the
   /// gripper's collision-box corners (open) and `norm` to the energy's units.
   SupportPlaneGuard(const Eigen::Vector3d& normal, double offset, const GripperModel& gripper,
                     const Normalisation& norm, const SupportPlaneConfig& cfg);
 
-  /// B(H); with `grad`, also dB/dphi on the tangent of applyTangent (phi = [dt, dw]).
-  float evaluate(const GraspPose& H, PoseTangent* grad) const;
+  float evaluate(const GraspPose& H, PoseTangent* grad) const override;
 
   /// Smallest signed height (normalised units) of a gripper point above the plane.
   float clearance(const GraspPose& H) const;

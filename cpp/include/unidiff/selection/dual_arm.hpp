@@ -7,7 +7,8 @@
 // reachable grasps are kept (the two arms are pruned in parallel). Pairs of
 // the kept grasps are then visited in order of decreasing distance between
 // the gripper centres; the first pair whose grippers stay apart (FCL, all
-// boxes, wrists included, with the collider's dual clearance) and whose four
+// boxes, wrists included, with the collider's dual clearance), whose arms
+// stay apart while they move to their grasps together (armsMeet), and whose four
 // pads hold the object in force closure (Ferrari-Canny epsilon over both
 // grippers' contact patches on the observed surface) wins: it is the widest
 // pair that passes every filter. Pruning to at most pair_candidates^2 pairs
@@ -16,10 +17,12 @@
 #include <optional>
 #include <vector>
 
+#include "unidiff/collision/arm_pair.hpp"
 #include "unidiff/collision/cloud_collider.hpp"
 #include "unidiff/selection/force_closure.hpp"
 #include "unidiff/selection/pad_contacts.hpp"
 #include "unidiff/selection/single_arm.hpp"
+#include "unidiff/selection/stability.hpp"
 #include "unidiff/selection/surface_points.hpp"
 
 namespace unidiff {
@@ -30,10 +33,7 @@ struct DualArmConfig {
   double max_energy = -2.0;    ///< delta: both E(H,0,P) and E(H,0,Pt_i) must be below it
   int pair_candidates = 12;    ///< reachable grasps kept per arm for pairing
   int max_ik_candidates = 40;  ///< IK is tried on at most this many grasps per arm
-  double normal_radius = 0.01; ///< m; neighbourhood of the surface normals of P
   int baseline_region_points = 150;  ///< points per region of the random FPS+KNN baseline
-  ForceClosureConfig force_closure;  ///< friction, cone edges and the epsilon threshold of the pair
-  PadContactConfig contacts{0.003, 4, true};  ///< normals of the observed P are sign-ambiguous at silhouettes
 };
 
 /// What each arm's pruning kept.
@@ -44,11 +44,20 @@ struct ArmFunnel {
   long reachable = 0;       ///< kept for pairing (at most pair_candidates)
 };
 
-/// A grasp offered to the pair stage: its pose and its pads' contacts on the object.
+/// A grasp offered to the pair stage: its pose, its pads' contacts on the
+/// object, and the arm's path to it.
 struct PairCandidate {
   Isometry3 T_base_grasp = Isometry3::Identity();
   double energy = 0;              ///< E(H, 0, P)
   std::vector<Contact> contacts;  ///< both pads' patches (findPadContacts), base frame
+  std::optional<ArmMotion> motion;  ///< when set (both of a pair), the two arms' links are checked along it
+};
+
+/// The arms' links in the pair stage: checked against each other along the
+/// candidates' motions, joint samples at most `sample_step` rad apart.
+struct ArmPairCheck {
+  const ArmCollider* links = nullptr;
+  double sample_step = 0.05;
 };
 
 struct PairChoice {
@@ -60,15 +69,17 @@ struct PairChoice {
 struct PairCounts {
   long pairs = 0;                 ///< left x right
   long visited = 0;               ///< visited in order of distance until one passed
-  long collision_free = 0;        ///< of the visited, grippers apart
+  long collision_free = 0;        ///< of the visited, grippers apart (and arms, when checked)
+  long arms_meet = 0;             ///< of the visited, grippers apart but arms meeting on the way
 };
 
 /// The paper's dual-arm baseline rule: the pair of lowest E_left + E_right
 /// whose open grippers are at least `clearance` m apart (no force-closure
-/// test, no spread); nullopt when every pair collides.
+/// test, no spread); nullopt when every pair collides. With `arms`, the
+/// arms must stay apart too (this is the robot's feasibility, like IK).
 std::optional<PairChoice> lowestEnergyPair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
                                            const GripperCollisionModel& model, double clearance,
-                                           PairCounts* counts = nullptr);
+                                           PairCounts* counts = nullptr, const ArmPairCheck& arms = {});
 
 /// The widest pair (distance between the gripper centres) whose open
 /// grippers are at least `clearance` m apart and whose contacts are in force
@@ -76,7 +87,8 @@ std::optional<PairChoice> lowestEnergyPair(const std::vector<PairCandidate>& lef
 std::optional<PairChoice> widestStablePair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
                                            const GripperCollisionModel& model, double clearance,
                                            const Eigen::Vector3d& centre, double characteristic_length,
-                                           const ForceClosureConfig& fc, PairCounts* counts = nullptr);
+                                           const ForceClosureConfig& fc, PairCounts* counts = nullptr,
+                                           const ArmPairCheck& arms = {});
 
 struct DualArmPair {
   std::size_t left = 0, right = 0;  ///< indices into the left and right candidates
@@ -98,6 +110,7 @@ struct DualArmSelection {
 DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::vector<Candidate>& right,
                                const CloudCollider& scene, const SurfacePoints& object, double characteristic_length,
                                const RobotModel& robot, double pregrasp_distance, const SelectionConfig& selection,
-                               const DualArmConfig& cfg, bool widest = true, const ArmCollider* arm_links = nullptr);
+                               const DualArmConfig& cfg, const StabilityConfig& stability, bool widest = true,
+                               const ArmCollider* arm_links = nullptr);
 
 }  // namespace unidiff

@@ -1,10 +1,12 @@
 #pragma once
 // Single-arm selection, robot-aware: of the sampled grasps (base frame), drop
 // those whose open gripper collides with the scene cloud (table and other
-// objects included), then, in order of increasing E(H, 0, P), the first one
+// objects included), then, in order of increasing E(H, 0, P) (the stable ones
+// first, with cfg.prefer_stable), the first one
 // that an arm reaches (IK at the grasp and at the pre-grasp, backed off along
 // -z, on one IK branch, with the arm's links clear of the scene on the way;
 // both arms tried, the one with the larger joint-limit margin kept).
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +20,22 @@
 
 namespace unidiff {
 
+/// How placeBetweenPads moves each candidate along its closing axis.
+struct PadPlacementConfig {
+  double max_shift = 0.015;  ///< m; a candidate moves at most this far (0 = off)
+  /// A closing axis within acos(seen_side_cos) of the line to the camera
+  /// has one pad on the side the camera saw and the other on the side it
+  /// did not, whose depth it cannot know: the seen-side pad is then put
+  /// `seen_clearance` from the seen surface, and the rest of the opening
+  /// goes to the unseen side (0 = always centre).
+  double seen_side_cos = 0.5;
+  double seen_clearance = 0.006;  ///< m
+
+  /// Throws InputError naming the field when a length is negative or not
+  /// finite, or the cosine is outside [0, 1].
+  void validate() const;
+};
+
 struct SelectionConfig {
   int max_ik_candidates = 24;  ///< IK is tried on at most this many collision-free candidates (lowest energy first)
   /// m; what lies between the open pads must be this much wider than the
@@ -30,9 +48,17 @@ struct SelectionConfig {
   /// another IK branch (a wrist turned by pi) sweeps the gripper through the
   /// scene or the arm itself instead of moving it 0.10 m along its axis.
   double max_approach_joint_move = 0.8;
-  /// m; candidates are centred between their pads when that moves them at
-  /// most this far (0 = off; centreBetweenPads)
-  double max_centring = 0.015;
+  PadPlacementConfig placement;  ///< where candidates sit between their pads (placeBetweenPads)
+  /// Part-guided single-arm tasks keep only the samples whose centre lands on
+  /// Pt (landsOnPart): guidance puts most there, and a lower-energy grasp on
+  /// the mug's body does not do the task (the filter baseline always keeps
+  /// only those; the object baseline never does).
+  bool on_part_only = true;
+  /// Try the candidates whose pads hold the object in force closure on the
+  /// observed surface (Candidate::stable) before the others, each group in
+  /// order of energy: of the part-guided grasps the simulated Baxter executed
+  /// in Table 1, 17 of 19 in force closure on the mesh lifted, 9 of 16 not.
+  bool prefer_stable = true;
   ApproachConfig approach;      ///< the via pose and the sampling of the arm's path
   ArmColliderConfig arm_links;  ///< the arm's links against the scene along that path
   /// Per solve. Restarts, not CPU time, bound it, so that the same inputs
@@ -49,6 +75,7 @@ struct Candidate {
   Isometry3 T_base_grasp = Isometry3::Identity();
   double energy = 0;       ///< E(H, 0, P)
   double energy_part = 0;  ///< E(H, 0, Pt) of its target region (part-guided sampling only)
+  bool stable = true;      ///< its pads hold the object in force closure on the observed surface (stability.hpp)
 };
 
 struct ArmSolution {
@@ -103,14 +130,23 @@ std::optional<double> closingExtent(const GripperModel& gripper, const std::vect
 /// gripper's range; the open width when no point lies there.
 double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp);
 
-/// Each candidate moved along its closing axis so that what lies between its
-/// pads (closingSpan of the collider's points: the scene and the camera's
-/// shadow) is centred, when that is at most `max_shift` m away and the moved
-/// gripper is clear of `scene`; otherwise it stays. An off-centre grasp has
-/// one pad at the surface it saw, and the other one, or the same one, a few
-/// millimetres into the side it did not see. Returns how many moved.
-int centreBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gripper, const CloudCollider& scene,
-                      double max_shift);
+/// Each candidate moved along its closing axis (grasp y), when that moves it
+/// at most cfg.max_shift and the moved gripper is clear of `occupied` (the
+/// scene and the camera's shadow); otherwise it stays. An off-centre grasp
+/// has one pad at the surface it saw and the other a few millimetres into
+/// the side it did not see. Where the closing axis points at the camera
+/// (`camera_centre`, base frame), the pad on the camera's side goes
+/// cfg.seen_clearance from the `seen` points between the pads, so that the
+/// other pad has all the rest of the opening for the unseen side: a slab
+/// pinched across its thickness seen from one face. Otherwise, or when that
+/// move is not allowed, what lies between the pads in `occupied` is centred.
+/// With `on_target`, a candidate on its target may only move where it still
+/// is (a grasp at a handle's root is not moved onto the body). Returns how
+/// many moved.
+int placeBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gripper, const CloudCollider& occupied,
+                     const std::vector<Eigen::Vector3d>& seen, const Eigen::Vector3d& camera_centre,
+                     const PadPlacementConfig& cfg,
+                     const std::function<bool(const Isometry3& T_base_grasp)>& on_target = nullptr);
 
 /// Whether the fingers squeeze what lies between them: its closingExtent is at
 /// least widthMin + min_squeeze.

@@ -1,0 +1,60 @@
+#pragma once
+// A barrier that keeps the open gripper's boxes off the points it would hit:
+// the object cloud P, the camera's shadow behind it, the scene around it. The
+// learned energy has low basins where a pad or a finger sits a few
+// millimetres inside the surface (it reads local geometry at its query points
+// only, and was trained with 2 mm of pose noise at its finest level), and the
+// scene check then drops those samples; following this barrier during the
+// fine end of annealing and the refinement moves them out instead:
+//   B(H) = weight / 2 * sum_{p, boxes} depth(p, box)^2
+// with depth the distance from p to the nearest face of the box grown by the
+// margin (0 outside it). Normalised frame, like the energy.
+#include <Eigen/Core>
+#include <vector>
+
+#include "unidiff/diffusion/sampling_guard.hpp"
+#include "unidiff/energy/energy_cloud.hpp"
+#include "unidiff/robot/gripper.hpp"
+
+namespace unidiff {
+
+struct CollisionGuardConfig {
+  bool enabled = true;
+  double margin_m = 0.001;  ///< m; the boxes are grown by this
+  /// Stiffness per normalised unit^2, as the support plane's: a pad 3 mm
+  /// inside the surface costs about 0.2 per point it holds.
+  float weight = 400.0f;
+  /// It acts from this noise level down (and in the refinement): at coarse
+  /// levels samples are still finding the object.
+  float k_max = 0.3f;
+};
+
+class CollisionGuard : public SamplingGuard {
+ public:
+  /// `points_m`: what the gripper must not hold (base frame, metres);
+  /// `norm` to the energy's units.
+  CollisionGuard(const std::vector<Eigen::Vector3d>& points_m, const GripperModel& gripper, const Normalisation& norm,
+                 const CollisionGuardConfig& cfg);
+
+  float evaluate(const GraspPose& H, PoseTangent* grad) const override;
+  bool activeAt(float k) const override { return k <= k_max_; }
+
+  /// How many points lie inside the grown boxes at H.
+  int pointsInside(const GraspPose& H) const;
+
+ private:
+  struct Box {
+    Eigen::Vector3f centre, half;  ///< grasp frame, normalised units, grown by the margin
+  };
+  /// Calls visit(p, depth, axis, sign) for every point inside a box.
+  template <class Visit>
+  void forEachInside(const GraspPose& H, Visit visit) const;
+
+  std::vector<Box> boxes_;
+  Eigen::Vector3f sphere_centre_ = Eigen::Vector3f::Zero();  ///< bounding sphere of the boxes (grasp frame)
+  float sphere_radius_ = 0;
+  float weight_ = 0, k_max_ = 0;
+  Eigen::Matrix3Xf points_;  ///< normalised units
+};
+
+}  // namespace unidiff
