@@ -60,7 +60,7 @@ Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidate
 /// within a gripper's length of the object (distractors, the table) and the
 /// camera's shadow behind the object.
 std::vector<Eigen::Vector3d> guardedPoints(const Cloud& scene, const std::vector<Eigen::Vector3d>& object,
-                                           const Camera& camera, const PlannerConfig& cfg) {
+                                           const Cloud& shadow) {
   Eigen::AlignedBox3d box;
   for (const auto& p : object) box.extend(p);
   std::vector<Eigen::Vector3d> out;
@@ -71,19 +71,17 @@ std::vector<Eigen::Vector3d> guardedPoints(const Cloud& scene, const std::vector
     const Eigen::Vector3d x(p.x, p.y, p.z);
     if (x.allFinite() && near.contains(x)) out.push_back(x);
   }
-  for (const auto& p : occlusionShadow(object, camera.T_base_camera.translation(), cfg.shadow).points)
-    out.emplace_back(p.x, p.y, p.z);
+  for (const auto& p : shadow.points) out.emplace_back(p.x, p.y, p.z);
   return out;
 }
 
 /// What the candidates' grippers are checked against: the scene cloud plus
 /// the camera's shadow behind the object, cropped to where the grippers are
 /// or may be centred to.
-CloudCollider occupiedSpace(const GripperCollisionModel& model, const Cloud& scene,
-                            const std::vector<Eigen::Vector3d>& object, const std::vector<Candidate>& candidates,
-                            const Camera& camera, const PlannerConfig& cfg) {
+CloudCollider occupiedSpace(const GripperCollisionModel& model, const Cloud& scene, const Cloud& shadow,
+                            const std::vector<Candidate>& candidates, const PlannerConfig& cfg) {
   Cloud occupied = scene;
-  occupied += occlusionShadow(object, camera.T_base_camera.translation(), cfg.shadow);
+  occupied += shadow;
   return CloudCollider(model, cropToGrippers(occupied, candidates, model.gripper(), cfg.selection.placement.max_shift),
                        cfg.collision);
 }
@@ -150,25 +148,11 @@ GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vect
 
 std::optional<CollisionGuard> GraspPlanner::collisionGuard(const GroundedScene& g,
                                                          const std::vector<Eigen::Vector3d>& object,
-                                                         const Normalisation& norm, const Camera& camera,
-                                                         const PlannerConfig& cfg) const {
-  if (!cfg.diffusion.collision.enabled) return std::nullopt;
-  return CollisionGuard(guardedPoints(g.scene, object, camera, cfg), gripper(), norm, cfg.diffusion.collision);
-}
-
-long GraspPlanner::markStable(std::vector<Candidate>& candidates, const std::vector<Eigen::Vector3d>& object,
-                              const Camera& camera, const PlannerConfig& cfg) const {
-  const SurfacePoints surface = estimateSurface(object, camera.T_base_camera.translation(), cfg.stability.normal_radius);
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : object) centroid += p;
-  if (!object.empty()) centroid /= static_cast<double>(object.size());
-  const double length = halfDiagonal(object);
-  long n = 0;
-  for (Candidate& c : candidates) {
-    c.stable = holdsAlone(gripper(), surface, c.T_base_grasp, centroid, length, cfg.stability);
-    n += c.stable;
-  }
-  return n;
+                                                         const Cloud& shadow, const Normalisation& norm,
+                                                         const PlannerConfig& cfg, bool dual) const {
+  const CollisionGuardConfig& c = cfg.diffusion.collision;
+  if (!(dual ? c.dual_arm : c.single_arm)) return std::nullopt;
+  return CollisionGuard(guardedPoints(g.scene, object, shadow), gripper(), norm, cfg.diffusion.collision);
 }
 
 int GraspPlanner::place(Sampled& s, const EnergyCloud& P, const CloudCollider& occupied,
@@ -212,16 +196,16 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
   const bool on_part_only = cfg.method == GraspMethod::Filter ||
                             (cfg.method == GraspMethod::PartGuided && cfg.selection.on_part_only);
-  const std::optional<CollisionGuard> guard = collisionGuard(g, object, norm, camera, cfg);
+  const Cloud shadow = occlusionShadow(object, camera.T_base_camera.translation(), cfg.shadow);
+  const std::optional<CollisionGuard> guard = collisionGuard(g, object, shadow, norm, cfg, false);
+  timer.mark("shadow");
   Sampled s = sample(P, object, g.parts.front(), g.table, norm, cfg, seed, on_part_only, guard ? &*guard : nullptr);
   timer.mark("diffusion");
   const std::vector<Candidate>& candidates = s.candidates;
-  const CloudCollider scene = occupiedSpace(collision_model_, g.scene, object, candidates, camera, cfg);
+  const CloudCollider scene = occupiedSpace(collision_model_, g.scene, shadow, candidates, cfg);
   timer.mark("scene_collider");
   const int centred = place(s, P, scene, object, norm, camera, cfg);
   timer.mark("centring");
-  const long stable = cfg.selection.prefer_stable ? markStable(s.candidates, object, camera, cfg) : 0;
-  timer.mark("stability");
   const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links, &gripper());
   timer.mark("arm_collider");
   const SingleArmSelection sel =
@@ -233,7 +217,6 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   r.candidates.emplace_back(on_part_only ? "on_part_squeezed" : "squeezed",
                             static_cast<long long>(candidates.size()));
   r.candidates.emplace_back("centred", centred);
-  if (cfg.selection.prefer_stable) r.candidates.emplace_back("stable", stable);
   r.candidates.emplace_back("collision_free", sel.collision_free);
   r.candidates.emplace_back("ik_tried", sel.ik_tried);
   r.candidates.emplace_back("chosen", sel.chosen ? 1 : 0);
@@ -263,7 +246,9 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   const bool baseline = cfg.method == GraspMethod::RandomRegions;
   const Regions regions = baseline ? randomFpsKnnRegions(g.object, cfg.dual.baseline_region_points, seed) : *g.regions;
   const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
-  const std::optional<CollisionGuard> guard = collisionGuard(g, object, norm, camera, cfg);
+  const Cloud shadow = occlusionShadow(object, camera.T_base_camera.translation(), cfg.shadow);
+  const std::optional<CollisionGuard> guard = collisionGuard(g, object, shadow, norm, cfg, true);
+  timer.mark("shadow");
   const CollisionGuard* guard_ptr = guard ? &*guard : nullptr;
   Sampled left = sample(P, object, regions.left, g.table, norm, per_arm, regionSeed(seed, 0), cfg.dual.on_region_only,
                         guard_ptr);
@@ -273,7 +258,7 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
 
   std::vector<Candidate> both = left.candidates;
   both.insert(both.end(), right.candidates.begin(), right.candidates.end());
-  const CloudCollider scene = occupiedSpace(collision_model_, g.scene, object, both, camera, cfg);
+  const CloudCollider scene = occupiedSpace(collision_model_, g.scene, shadow, both, cfg);
   timer.mark("scene_collider");
   const int centred = place(left, P, scene, object, norm, camera, cfg) + place(right, P, scene, object, norm, camera, cfg);
   timer.mark("centring");

@@ -59,7 +59,9 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   addd("support", d.support.enabled, "keep the grippers above the table plane while sampling (a barrier on the energy)");
   addd("support-margin", d.support.margin_m, "m; gripper points are pushed up until this far above the table plane");
   addd("support-weight", d.support.weight, "stiffness of the table barrier (per (0.1 m)^2)");
-  addd("collision", d.collision.enabled, "keep the open grippers off the scene points and the shadow while sampling (a barrier)");
+  addd("collision-single", d.collision.single_arm,
+       "single-arm tasks: keep the open grippers off the scene points and the shadow while sampling (a barrier; 0/1)");
+  addd("collision-dual", d.collision.dual_arm, "dual-arm tasks: the same barrier (0/1)");
   addd("collision-margin", d.collision.margin_m, "m; the gripper boxes are grown by this in that barrier");
   addd("collision-weight", d.collision.weight, "stiffness of the collision barrier (per (0.1 m)^2)");
   addd("collision-k", d.collision.k_max, "the collision barrier acts from this noise level down (1 = always)");
@@ -81,8 +83,6 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
        "m; there, the seen-side pad is put this far from the seen surface, the rest of the opening left to the unseen side");
   adds("on-part-only", cfg.selection.on_part_only,
        "part-guided single-arm: keep only grasps whose centre lands on Pt (0/1)");
-  adds("prefer-stable", cfg.selection.prefer_stable,
-       "single-arm: try grasps in force closure on the observed surface first (0/1)");
   adds("min-squeeze", cfg.selection.min_squeeze, "m; what lies between the pads must be this much wider than their closed gap");
   adds("ik-restarts", cfg.selection.ik.max_restarts, "random IK restarts per solve (of the grasp; the pre-grasp starts from it)");
   adds("max-approach-joint-move", cfg.selection.max_approach_joint_move,
@@ -106,7 +106,7 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   addq("normal-radius", q.normal_radius, "m; neighbourhood of the surface normals of P (contacts)");
   addq("friction", q.force_closure.friction, "friction coefficient at the pads");
   addq("min-epsilon", q.force_closure.min_epsilon,
-       "in force closure when the Ferrari-Canny epsilon exceeds this (a pair's four pads, one gripper's two)");
+       "a pair is in force closure when the Ferrari-Canny epsilon of its four pads exceeds this");
 }
 
 }  // namespace unidiff

@@ -62,11 +62,7 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
   SingleArmSelection out;
   std::vector<std::size_t> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    const Candidate &x = candidates[a], &y = candidates[b];
-    if (cfg.prefer_stable && x.stable != y.stable) return x.stable;
-    return x.energy < y.energy;
-  });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return candidates[a].energy < candidates[b].energy; });
   const double open = scene.model().gripper().widthMax();
   std::vector<std::size_t> clear;
   for (std::size_t i : order)

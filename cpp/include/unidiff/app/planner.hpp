@@ -58,10 +58,6 @@ class GraspPlanner {
     long on_part = 0;
     EnergyCloud target;  ///< the region's Pt as the energy reads it
   };
-  /// Sets each candidate's `stable` (its pads in force closure on the
-  /// observed P); returns how many are.
-  long markStable(std::vector<Candidate>& candidates, const std::vector<Eigen::Vector3d>& object, const Camera& camera,
-                  const PlannerConfig& cfg) const;
   /// Moves the candidates between their pads (placeBetweenPads) without
   /// moving one that lands on its region off it.
   int place(Sampled& s, const EnergyCloud& P, const CloudCollider& occupied, const std::vector<Eigen::Vector3d>& object,
@@ -69,11 +65,12 @@ class GraspPlanner {
   Sampled sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object, const Cloud& target,
                  const std::optional<Plane>& table, const Normalisation& norm, const PlannerConfig& cfg,
                  std::uint64_t seed, bool on_target_only, const CollisionGuard* collision) const;
-  /// The barrier that keeps samples off the scene around the object and its
-  /// shadow (nullopt when cfg.diffusion.collision is off).
+  /// The barrier that keeps samples off the scene around the object and the
+  /// camera's `shadow` behind it (nullopt when cfg.diffusion.collision is off
+  /// for `dual` or single-arm tasks).
   std::optional<CollisionGuard> collisionGuard(const GroundedScene& g, const std::vector<Eigen::Vector3d>& object,
-                                               const Normalisation& norm, const Camera& camera,
-                                               const PlannerConfig& cfg) const;
+                                               const Cloud& shadow, const Normalisation& norm,
+                                               const PlannerConfig& cfg, bool dual) const;
   GraspResult graspResult(const Candidate& c, const ArmSolution& sol, const Camera& camera,
                           const std::vector<Eigen::Vector3d>& object, int part) const;
   /// Dual-arm tasks: part-guided diffusion on each region (the grounded ones,

@@ -19,7 +19,13 @@
 namespace unidiff {
 
 struct CollisionGuardConfig {
-  bool enabled = true;
+  /// The tasks it steers. Dual-arm: candidates were scarce (on a keyboard 5
+  /// of 96 samples per arm cleared the scene check), and with it Table 2's
+  /// GSR rose from 0.35 to 0.50. Single-arm: more candidates survive, the
+  /// lowest energy among them slips more often, and Table 1's GSR fell from
+  /// 0.71 to 0.54, so it is off there.
+  bool single_arm = false;
+  bool dual_arm = true;
   double margin_m = 0.001;  ///< m; the boxes are grown by this
   /// Stiffness per normalised unit^2, as the support plane's: a pad 3 mm
   /// inside the surface costs about 0.2 per point it holds.

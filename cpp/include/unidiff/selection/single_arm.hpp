@@ -1,8 +1,7 @@
 #pragma once
 // Single-arm selection, robot-aware: of the sampled grasps (base frame), drop
 // those whose open gripper collides with the scene cloud (table and other
-// objects included), then, in order of increasing E(H, 0, P) (the stable ones
-// first, with cfg.prefer_stable), the first one
+// objects included), then, in order of increasing E(H, 0, P), the first one
 // that an arm reaches (IK at the grasp and at the pre-grasp, backed off along
 // -z, on one IK branch, with the arm's links clear of the scene on the way;
 // both arms tried, the one with the larger joint-limit margin kept).
@@ -54,11 +53,6 @@ struct SelectionConfig {
   /// the mug's body does not do the task (the filter baseline always keeps
   /// only those; the object baseline never does).
   bool on_part_only = true;
-  /// Try the candidates whose pads hold the object in force closure on the
-  /// observed surface (Candidate::stable) before the others, each group in
-  /// order of energy: of the part-guided grasps the simulated Baxter executed
-  /// in Table 1, 17 of 19 in force closure on the mesh lifted, 9 of 16 not.
-  bool prefer_stable = true;
   ApproachConfig approach;      ///< the via pose and the sampling of the arm's path
   ArmColliderConfig arm_links;  ///< the arm's links against the scene along that path
   /// Per solve. Restarts, not CPU time, bound it, so that the same inputs
@@ -75,7 +69,6 @@ struct Candidate {
   Isometry3 T_base_grasp = Isometry3::Identity();
   double energy = 0;       ///< E(H, 0, P)
   double energy_part = 0;  ///< E(H, 0, Pt) of its target region (part-guided sampling only)
-  bool stable = true;      ///< its pads hold the object in force closure on the observed surface (stability.hpp)
 };
 
 struct ArmSolution {

@@ -1,10 +1,9 @@
 #pragma once
-// Whether one gripper holds what it closes on, judged on the observed cloud:
+// Whether grippers hold what they close on, judged on the observed cloud:
 // the pads' first-touch patches on P (findPadContacts, normals estimated from
 // the view and oriented to the pad pressing on them) in force closure
 // (Ferrari-Canny epsilon). The dual-arm pair stage takes both grippers'
-// contacts together; single-arm selection tries the grasps that are stable
-// on their own first.
+// contacts together.
 #include <vector>
 
 #include "unidiff/robot/gripper.hpp"
@@ -28,12 +27,5 @@ std::vector<Contact> padContacts(const GripperModel& gripper, const SurfacePoint
 /// `characteristic_length` (m, about the object's radius).
 double stabilityEpsilon(const std::vector<Contact>& contacts, const Eigen::Vector3d& centre,
                         double characteristic_length, const StabilityConfig& cfg);
-
-/// Whether one gripper at `T_base_grasp` holds the object on its own: both
-/// pads touch, the patches' mean contacts are antipodal within the friction
-/// cone (a test that costs nothing and rejects most samples before the
-/// hull), and the patches are in force closure (epsilon > min_epsilon).
-bool holdsAlone(const GripperModel& gripper, const SurfacePoints& surface, const Isometry3& T_base_grasp,
-                const Eigen::Vector3d& centre, double characteristic_length, const StabilityConfig& cfg);
 
 }  // namespace unidiff
