@@ -57,10 +57,11 @@ Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidate
 }
 
 /// What the sampled grippers are kept off (CollisionGuard): the scene cloud
-/// within a gripper's length of the object (distractors, the table) and the
-/// camera's shadow behind the object.
+/// within a gripper's length of the object (distractors, and the table where
+/// no support barrier keeps them above it) and the camera's shadow behind the
+/// object.
 std::vector<Eigen::Vector3d> guardedPoints(const Cloud& scene, const std::vector<Eigen::Vector3d>& object,
-                                           const Cloud& shadow) {
+                                           const Cloud& shadow, const std::optional<Plane>& support) {
   Eigen::AlignedBox3d box;
   for (const auto& p : object) box.extend(p);
   std::vector<Eigen::Vector3d> out;
@@ -69,7 +70,9 @@ std::vector<Eigen::Vector3d> guardedPoints(const Cloud& scene, const std::vector
   const Eigen::AlignedBox3d near(box.min() - reach, box.max() + reach);
   for (const auto& p : scene.points) {
     const Eigen::Vector3d x(p.x, p.y, p.z);
-    if (x.allFinite() && near.contains(x)) out.push_back(x);
+    if (!x.allFinite() || !near.contains(x)) continue;
+    if (support && support->signedDistance(x) < 0.005) continue;  // the table: the support barrier's
+    out.push_back(x);
   }
   for (const auto& p : shadow.points) out.emplace_back(p.x, p.y, p.z);
   return out;
@@ -106,6 +109,14 @@ bool standsOn(const std::vector<Eigen::Vector3d>& object, const Plane& plane) {
   return !object.empty() && lowest > -0.02;
 }
 
+/// The plane the support barrier keeps the grippers above: the table, when
+/// the barrier is on and the object stands on it.
+std::optional<Plane> supportPlane(const std::optional<Plane>& table, const std::vector<Eigen::Vector3d>& object,
+                                  const PlannerConfig& cfg) {
+  if (cfg.diffusion.support.enabled && table && standsOn(object, *table)) return table;
+  return std::nullopt;
+}
+
 double halfDiagonal(const std::vector<Eigen::Vector3d>& points) {
   Eigen::AlignedBox3d box;
   for (const auto& p : points) box.extend(p);
@@ -123,8 +134,8 @@ GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vect
   const EnergyCloud Pt = EnergyCloud::prepare(target, norm, info);
   const bool guided = cfg.method == GraspMethod::PartGuided;
   std::optional<SupportPlaneGuard> support;
-  if (cfg.diffusion.support.enabled && table && standsOn(object, *table)) {
-    support.emplace(table->normal, table->offset, gripper(), norm, cfg.diffusion.support);
+  if (const auto plane = supportPlane(table, object, cfg)) {
+    support.emplace(plane->normal, plane->offset, gripper(), norm, cfg.diffusion.support);
   }
   std::vector<const SamplingGuard*> guards = {collision};
   if (support) guards.push_back(&*support);
@@ -152,7 +163,8 @@ std::optional<CollisionGuard> GraspPlanner::collisionGuard(const GroundedScene& 
                                                          const PlannerConfig& cfg, bool dual) const {
   const CollisionGuardConfig& c = cfg.diffusion.collision;
   if (!(dual ? c.dual_arm : c.single_arm)) return std::nullopt;
-  return CollisionGuard(guardedPoints(g.scene, object, shadow), gripper(), norm, cfg.diffusion.collision);
+  return CollisionGuard(guardedPoints(g.scene, object, shadow, supportPlane(g.table, object, cfg)), gripper(), norm,
+                        cfg.diffusion.collision);
 }
 
 int GraspPlanner::place(Sampled& s, const EnergyCloud& P, const CloudCollider& occupied,

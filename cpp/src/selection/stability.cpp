@@ -10,10 +10,4 @@ std::vector<Contact> padContacts(const GripperModel& gripper, const SurfacePoint
   return out;
 }
 
-double stabilityEpsilon(const std::vector<Contact>& contacts, const Eigen::Vector3d& centre,
-                        double characteristic_length, const StabilityConfig& cfg) {
-  return ferrariCannyEpsilon(contacts, centre, cfg.force_closure.friction, cfg.force_closure.cone_edges,
-                             characteristic_length);
-}
-
 }  // namespace unidiff

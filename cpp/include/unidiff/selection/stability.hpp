@@ -1,9 +1,12 @@
 #pragma once
 // Whether grippers hold what they close on, judged on the observed cloud:
 // the pads' first-touch patches on P (findPadContacts, normals estimated from
-// the view and oriented to the pad pressing on them) in force closure
-// (Ferrari-Canny epsilon). The dual-arm pair stage takes both grippers'
-// contacts together.
+// the view and oriented to the pad pressing on them) and the settings of
+// their force closure (Ferrari-Canny epsilon), which the dual-arm pair stage
+// takes over both grippers' contacts together. One gripper alone is almost
+// never in force closure on one view's normals (they tilt towards the
+// camera at the silhouettes the pads touch), so single-arm selection does
+// not use it.
 #include <vector>
 
 #include "unidiff/robot/gripper.hpp"
@@ -22,10 +25,5 @@ struct StabilityConfig {
 /// Both pads' contacts of the open gripper at `T_base_grasp` on `surface`.
 std::vector<Contact> padContacts(const GripperModel& gripper, const SurfacePoints& surface, const Isometry3& T_base_grasp,
                                  const StabilityConfig& cfg);
-
-/// Ferrari-Canny epsilon of `contacts` about `centre`, torques scaled by
-/// `characteristic_length` (m, about the object's radius).
-double stabilityEpsilon(const std::vector<Contact>& contacts, const Eigen::Vector3d& centre,
-                        double characteristic_length, const StabilityConfig& cfg);
 
 }  // namespace unidiff
