@@ -57,11 +57,12 @@ Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidate
 }
 
 /// What the sampled grippers are kept off (CollisionGuard): the scene cloud
-/// within a gripper's length of the object (distractors, and the table where
-/// no support barrier keeps them above it) and the camera's shadow behind the
-/// object.
+/// within a gripper's length of the object (distractors, the table) and the
+/// camera's shadow behind the object. (Leaving the table's points to the
+/// support barrier makes the demo pot 0.3 s faster, but Table 2's GSR fell
+/// from 0.50 to 0.35 on the same scenes, CFR rose from 0.70 to 0.75.)
 std::vector<Eigen::Vector3d> guardedPoints(const Cloud& scene, const std::vector<Eigen::Vector3d>& object,
-                                           const Cloud& shadow, const std::optional<Plane>& support) {
+                                           const Cloud& shadow) {
   Eigen::AlignedBox3d box;
   for (const auto& p : object) box.extend(p);
   std::vector<Eigen::Vector3d> out;
@@ -70,9 +71,7 @@ std::vector<Eigen::Vector3d> guardedPoints(const Cloud& scene, const std::vector
   const Eigen::AlignedBox3d near(box.min() - reach, box.max() + reach);
   for (const auto& p : scene.points) {
     const Eigen::Vector3d x(p.x, p.y, p.z);
-    if (!x.allFinite() || !near.contains(x)) continue;
-    if (support && support->signedDistance(x) < 0.005) continue;  // the table: the support barrier's
-    out.push_back(x);
+    if (x.allFinite() && near.contains(x)) out.push_back(x);
   }
   for (const auto& p : shadow.points) out.emplace_back(p.x, p.y, p.z);
   return out;
@@ -163,8 +162,7 @@ std::optional<CollisionGuard> GraspPlanner::collisionGuard(const GroundedScene& 
                                                          const PlannerConfig& cfg, bool dual) const {
   const CollisionGuardConfig& c = cfg.diffusion.collision;
   if (!(dual ? c.dual_arm : c.single_arm)) return std::nullopt;
-  return CollisionGuard(guardedPoints(g.scene, object, shadow, supportPlane(g.table, object, cfg)), gripper(), norm,
-                        cfg.diffusion.collision);
+  return CollisionGuard(guardedPoints(g.scene, object, shadow), gripper(), norm, cfg.diffusion.collision);
 }
 
 int GraspPlanner::place(Sampled& s, const EnergyCloud& P, const CloudCollider& occupied,
