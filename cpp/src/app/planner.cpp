@@ -60,7 +60,8 @@ Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidate
 /// within a gripper's length of the object (distractors, the table) and the
 /// camera's shadow behind the object. (Leaving the table's points to the
 /// support barrier makes the demo pot 0.3 s faster, but Table 2's GSR fell
-/// from 0.50 to 0.35 on the same scenes, CFR rose from 0.70 to 0.75.)
+/// from 0.50 to 0.35 on the same scenes, with the one-sided placement at 60
+/// degrees; CFR rose from 0.70 to 0.75.)
 std::vector<Eigen::Vector3d> guardedPoints(const Cloud& scene, const std::vector<Eigen::Vector3d>& object,
                                            const Cloud& shadow) {
   Eigen::AlignedBox3d box;

@@ -26,8 +26,11 @@ struct PadPlacementConfig {
   /// has one pad on the side the camera saw and the other on the side it
   /// did not, whose depth it cannot know: the seen-side pad is then put
   /// `seen_clearance` from the seen surface, and the rest of the opening
-  /// goes to the unseen side (0 = always centre).
-  double seen_side_cos = 0.5;
+  /// goes to the unseen side (0 = always centre). 0.8 (37 degrees): at 0.5
+  /// a top-down grasp across the demo mug's handle, whose both sides the
+  /// camera sees from 52 degrees above, counted as one-sided, moved 3 mm and
+  /// lost a finger in the lift; Table 2's GSR was 0.50 at 0.5, 0.55 at 0.8.
+  double seen_side_cos = 0.8;
   double seen_clearance = 0.006;  ///< m
 
   /// Throws InputError naming the field when a length is negative or not
