@@ -9,33 +9,38 @@ namespace unidiff {
 
 namespace {
 
-/// FCL's capsule along a -> b (its local z), with its pose.
+/// FCL's capsule along a -> b (its local z), with its pose and bounding sphere.
 struct PlacedCapsule {
+  const LinkCapsule* link = nullptr;
   fcl::Capsuled shape;
   fcl::Transform3d pose = fcl::Transform3d::Identity();
+  double reach = 0;  ///< radius of the bounding sphere about pose.translation()
 };
 
-PlacedCapsule toFcl(const LinkCapsule& c) {
-  const Eigen::Vector3d axis = c.b - c.a;
-  const double length = axis.norm();
-  PlacedCapsule out{fcl::Capsuled(c.radius, length)};
-  if (length > 1e-12) out.pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
-  out.pose.translation() = 0.5 * (c.a + c.b);
+std::vector<PlacedCapsule> toFcl(const std::vector<LinkCapsule>& links) {
+  std::vector<PlacedCapsule> out;
+  out.reserve(links.size());
+  for (const LinkCapsule& c : links) {
+    const Eigen::Vector3d axis = c.b - c.a;
+    const double length = axis.norm();
+    PlacedCapsule p{&c, fcl::Capsuled(c.radius, length), fcl::Transform3d::Identity(), 0.5 * length + c.radius};
+    if (length > 1e-12) p.pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+    p.pose.translation() = 0.5 * (c.a + c.b);
+    out.push_back(p);
+  }
   return out;
 }
 
 std::optional<std::string> touching(const std::vector<LinkCapsule>& a, const std::vector<LinkCapsule>& b) {
   const fcl::DistanceRequestd request;
-  for (const LinkCapsule& ca : a) {
-    const Eigen::Vector3d mid_a = 0.5 * (ca.a + ca.b);
-    const double reach_a = 0.5 * (ca.b - ca.a).norm() + ca.radius;
-    for (const LinkCapsule& cb : b) {
+  const std::vector<PlacedCapsule> pa = toFcl(a), pb = toFcl(b);
+  for (const PlacedCapsule& ca : pa) {
+    for (const PlacedCapsule& cb : pb) {
       // Bounding spheres apart: the capsules are.
-      if ((0.5 * (cb.a + cb.b) - mid_a).norm() > reach_a + 0.5 * (cb.b - cb.a).norm() + cb.radius) continue;
-      const PlacedCapsule pa = toFcl(ca), pb = toFcl(cb);
+      if ((cb.pose.translation() - ca.pose.translation()).norm() > ca.reach + cb.reach) continue;
       fcl::DistanceResultd result;
-      fcl::distance(&pa.shape, pa.pose, &pb.shape, pb.pose, request, result);
-      if (result.min_distance <= 0) return ca.link + " against " + cb.link;
+      fcl::distance(&ca.shape, ca.pose, &cb.shape, cb.pose, request, result);
+      if (result.min_distance <= 0) return ca.link->link + " against " + cb.link->link;
     }
   }
   return std::nullopt;
