@@ -251,6 +251,38 @@ TEST(CollisionGuard, GradientMatchesFiniteDifferencesOnTheManifold) {
   EXPECT_GE(active - kinks, 10) << kinks << " of " << active << " poses at a kink";
 }
 
+TEST(CollisionGuard, FindsEveryPointInsideABoxThroughItsGrid) {
+  // The guard looks points up in a grid of cells; here every point is tested
+  // against every box of the open gripper, on poses all over the cloud and
+  // points out to 0.4 m around it (grid edges included).
+  const GripperModel gripper = GripperModel::loadDefault();
+  const CollisionGuardConfig cfg;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<Eigen::Vector3d> points = cloudMetres();
+  for (int i = 0; i < 3000; ++i) points.emplace_back(0.15 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng)));
+  const CollisionGuard guard(points, gripper, unitNormalisation(), cfg);
+  int inside_total = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    GraspPose H;
+    H.R = Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng)).normalized().toRotationMatrix().cast<float>();
+    H.t = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).cast<float>();  // normalised units (0.1 m)
+    const double scale = unitNormalisation().scale;
+    int expected = 0;
+    for (const GripperBox& b : gripper.boxes()) {
+      const Isometry3 T = gripper.T_grasp_box(b, gripper.widthMax());
+      const Eigen::Vector3d half = b.size / 2 + Eigen::Vector3d::Constant(cfg.margin_m);
+      for (const auto& p : points) {
+        const Eigen::Vector3d local = T.inverse() * (H.R.cast<double>().transpose() * (p - scale * H.t.cast<double>()));
+        expected += (local.cwiseAbs().array() < half.array()).all();
+      }
+    }
+    EXPECT_EQ(guard.pointsInside(H), expected) << "trial " << trial;
+    inside_total += expected;
+  }
+  EXPECT_GT(inside_total, 500);  // the poses do put points inside boxes
+}
+
 TEST(CollisionGuard, MovesSamplesOffTheCloudWithoutLosingTheObject) {
   // On the parity cloud (an ellipsoid shell and a ring), plain sampling on
   // the shipped weights leaves most grippers holding cloud points in a box;

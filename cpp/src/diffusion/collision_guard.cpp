@@ -12,36 +12,58 @@ CollisionGuard::CollisionGuard(const std::vector<Eigen::Vector3d>& points_m, con
     throw std::invalid_argument("CollisionGuard: needs a positive scale, a non-negative margin and weight, a finite k_max");
   }
   const float margin = static_cast<float>(cfg.margin_m / norm.scale);
-  Eigen::AlignedBox3f bound;
   for (const GripperBox& b : gripper.boxes()) {
     const Isometry3 T = gripper.T_grasp_box(b, gripper.widthMax());
-    Box box{(T.translation() / norm.scale).cast<float>(),
-            (b.size / (2 * norm.scale)).cast<float>() + Eigen::Vector3f::Constant(margin)};
-    bound.extend(box.centre - box.half);
-    bound.extend(box.centre + box.half);
-    boxes_.push_back(box);
+    boxes_.push_back(Box{(T.translation() / norm.scale).cast<float>(),
+                         (b.size / (2 * norm.scale)).cast<float>() + Eigen::Vector3f::Constant(margin)});
   }
-  sphere_centre_ = bound.center();
-  sphere_radius_ = 0.5f * bound.diagonal().norm();
-  points_.resize(3, static_cast<Eigen::Index>(points_m.size()));
-  for (std::size_t i = 0; i < points_m.size(); ++i) points_.col(static_cast<Eigen::Index>(i)) = norm.toUnits(points_m[i]);
+  if (points_m.empty()) return;
+  Eigen::AlignedBox3f bound;
+  std::vector<Eigen::Vector3f> pts;
+  pts.reserve(points_m.size());
+  for (const auto& p : points_m) bound.extend(pts.emplace_back(norm.toUnits(p)));
+  // 1.5 cm cells, coarser if the points spread so far that the grid would pass 2^21 cells
+  cell_ = static_cast<float>(0.015 / norm.scale);
+  while ((bound.sizes() / cell_).array().floor().prod() > float(1 << 21)) cell_ *= 2;
+  grid_min_ = bound.min();
+  dims_ = ((bound.sizes() / cell_).array().floor().cast<int>() + 1).matrix();
+  const auto cellOf = [&](const Eigen::Vector3f& p) {
+    const Eigen::Vector3i c = ((p - grid_min_) / cell_).array().floor().cast<int>().min(dims_.array() - 1).max(0);
+    return (c.x() * dims_.y() + c.y()) * dims_.z() + c.z();
+  };
+  cell_start_.assign(static_cast<std::size_t>(dims_.prod()) + 1, 0);
+  for (const auto& p : pts) ++cell_start_[static_cast<std::size_t>(cellOf(p)) + 1];
+  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  std::vector<int> next(cell_start_.begin(), cell_start_.end() - 1);
+  points_.resize(3, static_cast<Eigen::Index>(pts.size()));
+  for (const auto& p : pts) points_.col(next[static_cast<std::size_t>(cellOf(p))]++) = p;
 }
 
 template <class Visit>
 void CollisionGuard::forEachInside(const GraspPose& H, Visit visit) const {
-  const Eigen::Vector3f centre = H.R * sphere_centre_ + H.t;
-  const float r2 = sphere_radius_ * sphere_radius_;
-  for (Eigen::Index j = 0; j < points_.cols(); ++j) {
-    const Eigen::Vector3f p = points_.col(j);
-    if ((p - centre).squaredNorm() > r2) continue;
-    const Eigen::Vector3f q = H.R.transpose() * (p - H.t);  // grasp frame
-    for (const Box& b : boxes_) {
-      const Eigen::Vector3f local = q - b.centre;
-      const Eigen::Vector3f slack = b.half - local.cwiseAbs();
-      if ((slack.array() <= 0.0f).any()) continue;
-      int axis = 0;
-      const float depth = slack.minCoeff(&axis);
-      visit(p, depth, axis, local[axis] >= 0.0f ? 1.0f : -1.0f);
+  if (points_.cols() == 0) return;
+  const Eigen::Matrix3f absR = H.R.cwiseAbs();
+  for (const Box& b : boxes_) {
+    // the cells under the box's bounding box in the world
+    const Eigen::Vector3f centre = H.R * b.centre + H.t, reach = absR * b.half;
+    const Eigen::Vector3i lo = ((centre - reach - grid_min_) / cell_).array().floor().cast<int>().max(0);
+    const Eigen::Vector3i hi = ((centre + reach - grid_min_) / cell_).array().floor().cast<int>().min(dims_.array() - 1);
+    if ((lo.array() > hi.array()).any()) continue;
+    for (int x = lo.x(); x <= hi.x(); ++x) {
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        const int row = (x * dims_.y() + y) * dims_.z();  // cells lo.z()..hi.z() of a row are contiguous
+        for (int j = cell_start_[static_cast<std::size_t>(row + lo.z())],
+                 end = cell_start_[static_cast<std::size_t>(row + hi.z() + 1)];
+             j < end; ++j) {
+          const Eigen::Vector3f p = points_.col(j);
+          const Eigen::Vector3f local = H.R.transpose() * (p - H.t) - b.centre;  // box frame
+          const Eigen::Vector3f slack = b.half - local.cwiseAbs();
+          if ((slack.array() <= 0.0f).any()) continue;
+          int axis = 0;
+          const float depth = slack.minCoeff(&axis);
+          visit(p, depth, axis, local[axis] >= 0.0f ? 1.0f : -1.0f);
+        }
+      }
     }
   }
 }

@@ -57,10 +57,16 @@ class CollisionGuard : public SamplingGuard {
   void forEachInside(const GraspPose& H, Visit visit) const;
 
   std::vector<Box> boxes_;
-  Eigen::Vector3f sphere_centre_ = Eigen::Vector3f::Zero();  ///< bounding sphere of the boxes (grasp frame)
-  float sphere_radius_ = 0;
   float weight_ = 0, k_max_ = 0;
-  Eigen::Matrix3Xf points_;  ///< normalised units
+  // The points sorted into a uniform grid of cubic cells (normalised units),
+  // so a box tests only the points in the cells its world bounding box
+  // covers: the wrist alone spans 37 cm, and testing every point against
+  // every box was a third of a dual-arm plan.
+  float cell_ = 0;
+  Eigen::Vector3f grid_min_ = Eigen::Vector3f::Zero();
+  Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
+  std::vector<int> cell_start_;  ///< points of cell c: columns [cell_start_[c], cell_start_[c + 1]) of points_
+  Eigen::Matrix3Xf points_;      ///< normalised units, in cell order
 };
 
 }  // namespace unidiff
