@@ -36,23 +36,46 @@ std::vector<Eigen::Vector3d> finitePoints(const Cloud& c) {
   return out;
 }
 
-/// The scene points inside the bounding box of every candidate's open
-/// gripper (the boxes' corners, plus 1 cm and `reach`, how far a candidate may
-/// still move): no other point can collide, and the collider is built on far
-/// fewer points.
+/// The scene points that a candidate's open gripper may reach: those within
+/// 1 cm and `reach` (how far a candidate may still move) of the bounding box
+/// of one of its boxes, found through a grid of 2 cm cells. No other point
+/// can collide, and the collider is built on far fewer points: one bounding
+/// box over all the candidates held 144k of the demo pot's 186k points (its
+/// wrists point every way), and building on them took 0.1 s.
 Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidates, const GripperModel& gripper,
                      double reach) {
-  Eigen::AlignedBox3d box;
+  const Eigen::Vector3d grow = Eigen::Vector3d::Constant(0.01 + reach);
+  std::vector<Eigen::AlignedBox3d> boxes;
+  Eigen::AlignedBox3d all;
   for (const Candidate& c : candidates) {
-    for (const GripperBox& b : gripper.boxes())
+    for (const GripperBox& b : gripper.boxes()) {
+      Eigen::AlignedBox3d box;
       for (const Eigen::Vector3d& p : gripper.boxCorners(b, gripper.widthMax())) box.extend(c.T_base_grasp * p);
+      boxes.emplace_back(box.min() - grow, box.max() + grow);
+      all.extend(boxes.back());
+    }
   }
   Cloud out;
-  if (box.isEmpty()) return out;
-  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(0.01 + reach);
-  const Eigen::AlignedBox3d grown(box.min() - margin, box.max() + margin);
-  for (const auto& p : scene.points)
-    if (grown.contains(Eigen::Vector3d(p.x, p.y, p.z))) out.push_back(p);
+  if (all.isEmpty()) return out;
+  double cell = 0.02;
+  while ((all.sizes() / cell).array().floor().prod() > double(1 << 22)) cell *= 2;
+  const Eigen::Vector3i dims = ((all.sizes() / cell).array().floor().cast<int>() + 1).matrix();
+  const auto cellOf = [&](const Eigen::Vector3d& p) -> Eigen::Vector3i {
+    return ((p - all.min()) / cell).array().floor().cast<int>().min(dims.array() - 1).max(0);
+  };
+  const auto at = [&](int x, int y, int z) { return static_cast<std::size_t>((x * dims.y() + y) * dims.z() + z); };
+  std::vector<char> marked(static_cast<std::size_t>(dims.prod()), 0);
+  for (const Eigen::AlignedBox3d& b : boxes) {
+    const Eigen::Vector3i lo = cellOf(b.min()), hi = cellOf(b.max());
+    for (int x = lo.x(); x <= hi.x(); ++x)
+      for (int y = lo.y(); y <= hi.y(); ++y) std::fill_n(marked.begin() + static_cast<long>(at(x, y, lo.z())), hi.z() - lo.z() + 1, 1);
+  }
+  for (const auto& p : scene.points) {
+    const Eigen::Vector3d x(p.x, p.y, p.z);
+    if (!all.contains(x)) continue;  // NaN points too
+    const Eigen::Vector3i c = cellOf(x);
+    if (marked[at(c.x(), c.y(), c.z())]) out.push_back(p);
+  }
   return out;
 }
 

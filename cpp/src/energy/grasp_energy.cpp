@@ -117,14 +117,19 @@ void GraspEnergy::evaluate(const EnergyCloud& cloud, const std::vector<GraspPose
   energies.resize(poses.size());
   if (gradients) gradients->resize(poses.size());
   const long n = static_cast<long>(poses.size());
-  const long blocks = (n + kBlock - 1) / kBlock;
+  // As many blocks of at most kBlock poses as a multiple of the threads allows,
+  // equally filled: 96 poses on 2 threads are 4 blocks of 24, not 32 + 32 + 32
+  // with one thread idle for the third.
+  const long rounds = std::max(1L, (n + threads * kBlock - 1) / (threads * kBlock));
+  const long block = std::max(1L, (n + rounds * threads - 1) / (rounds * threads));
+  const long blocks = (n + block - 1) / block;
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (long blk = 0; blk < blocks; ++blk) {
     int thread = 0;
 #ifdef _OPENMP
     thread = omp_get_thread_num();
 #endif
-    const long first = blk * kBlock, count = std::min(kBlock, n - first);
+    const long first = blk * block, count = std::min(block, n - first);
     const std::size_t f = static_cast<std::size_t>(first);
     evaluateBlock(cloud, poses.data() + f, k.data() + f, count, *workspaces_[static_cast<std::size_t>(thread)],
                   energies.data() + f, gradients ? gradients->data() + f : nullptr);
