@@ -21,6 +21,7 @@ import numpy as np
 from .model import SCALE_M, ModelConfig, voxel_downsample
 
 SUPPORT = 0.15  # normalised units (15 mm): a grasp centre this close to a cloud point is seen by the view
+PERTURBED = 2  # kind of the grasps made by perturbing a positive (many of them are still positive)
 MINED = 4  # kind of the grasps mined from an energy's own samples (mine.py)
 KIND_COLUMNS = ("kind", "positive", "collision_free", "touching", "within_pads", "width_ok", "force_closure")
 
@@ -45,7 +46,7 @@ class Example:
     positive: np.ndarray  # (G,) bool: positive and (for part clouds) on the part
     supported: np.ndarray  # (G,) bool
     is_part: bool
-    mined: np.ndarray  # (G,) bool: mined from an energy's own samples
+    kind: np.ndarray  # (G,) LabelledObject.kind: how each grasp was made
 
 
 def _labels(folder: Path, grasps: str, labels: str, meta: str) -> tuple[np.ndarray, np.ndarray, dict]:
@@ -133,4 +134,4 @@ def make_example(obj: LabelledObject, view: int | None, cfg: ModelConfig, grasp_
     if is_part:  # a positive counts for the part cloud only if both pads touch it and the view sees it
         positive &= sup
     return Example(cloud=cloud, R=R.astype(np.float32), t=t.astype(np.float32), positive=positive,
-                   supported=sup, is_part=is_part, mined=obj.kind == MINED)
+                   supported=sup, is_part=is_part, kind=obj.kind)

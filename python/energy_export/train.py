@@ -12,7 +12,9 @@ same view: loss softplus(E_pos - E_neg) over all pairs. The labels come
 from the C++ runtime's collision and force-closure code. Where an object has
 grasps mined from an energy's own Langevin samples (``energy_export.mine``),
 a share of the negatives is drawn from those: the low basins sampling
-actually finds that are not grasps.
+actually finds that are not grasps. Another share can be drawn from the
+perturbed positives that lost their label (a few millimetres or degrees
+away from a grasp): the local contrast that makes a positive a minimum.
 
 Examples are partial views of the training objects, the whole object (all
 views together) a share of the time, and, a share of the time, part-only clouds (named parts and ball-shaped sub-regions) so that
@@ -37,7 +39,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from .data import Example, LabelledObject, load_object, make_example, object_folders
+from .data import MINED, PERTURBED, Example, LabelledObject, load_object, make_example, object_folders
 from .model import SCALE_M, GraspEnergy, ModelConfig, sigma, so3_exp
 
 
@@ -50,6 +52,7 @@ class TrainConfig:
     rank_grasps: int = 48  # positives and as many negatives per example for the ranking term
     rank_weight: float = 1.0
     mined_share: float = 0.5  # share of the ranking negatives drawn from mined ones (mine.py), where there are
+    perturbed_share: float = 0.0  # share drawn from perturbed positives that are negatives, where there are
     part_share: float = 0.3
     whole_share: float = 0.25  # examples that see the whole object (all views together)
     lr: float = 1e-3
@@ -96,14 +99,22 @@ def dsm_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator) 
 
 
 def rank_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator,
-              mined_share: float = 0.0) -> torch.Tensor | None:
+              shares: dict[int, float] | None = None) -> torch.Tensor | None:
+    """softplus(E_pos - E_neg) over n positives x n negatives at k = 0; `shares`: {kind: share of the
+    negatives drawn from that kind of grasp} where the view has such negatives, the rest from all."""
     pos = np.flatnonzero(ex.positive & ex.supported)
     neg = np.flatnonzero(~ex.positive & ex.supported)
     if len(pos) == 0 or len(neg) == 0:
         return None
-    mined = np.flatnonzero(~ex.positive & ex.supported & ex.mined)
-    n_mined = int(round(n * mined_share)) if len(mined) else 0
-    idx = np.concatenate([rng.choice(pos, n), rng.choice(mined, n_mined), rng.choice(neg, n - n_mined)])
+    picks = [rng.choice(pos, n)]
+    left = n
+    for kind, share in (shares or {}).items():
+        of_kind = neg[ex.kind[neg] == kind]
+        m = min(left, int(round(n * share))) if len(of_kind) else 0
+        picks.append(rng.choice(of_kind, m))
+        left -= m
+    picks.append(rng.choice(neg, left))
+    idx = np.concatenate(picks)
     e = model(torch.from_numpy(ex.R[idx]), torch.from_numpy(ex.t[idx]), torch.zeros(2 * n),
               torch.from_numpy(ex.cloud))
     return torch.nn.functional.softplus(e[:n, None] - e[None, n:]).mean()
@@ -193,6 +204,7 @@ def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None =
     # cosine decay to 0 at the end of whichever budget (steps or minutes) runs out first
     sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: 0.5 * (1 + math.cos(math.pi * progress(s))))
     run_dsm = run_rank = None
+    shares = {MINED: cfg.mined_share, PERTURBED: cfg.perturbed_share}
     for step in range(1, cfg.steps + 1):
         opt.zero_grad()
         dsm_vals, rank_vals = [], []
@@ -203,7 +215,7 @@ def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None =
             if ex is None:
                 continue
             ld = dsm_loss(model, ex, cfg.dsm_grasps, rng)
-            lr_ = None if ex.is_part else rank_loss(model, ex, cfg.rank_grasps, rng, cfg.mined_share)
+            lr_ = None if ex.is_part else rank_loss(model, ex, cfg.rank_grasps, rng, shares)
             terms = [t for t in (ld, None if lr_ is None else cfg.rank_weight * lr_) if t is not None]
             if not terms:
                 continue
@@ -268,12 +280,15 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--seed", type=int, default=None, help="seed (default: the preset's)")
     ap.add_argument("--lr", type=float, default=None, help="peak learning rate (default: the preset's)")
     ap.add_argument("--init", type=Path, default=None, help="start from this checkpoint's weights")
+    ap.add_argument("--perturbed-share", type=float, default=None,
+                    help="share of ranking negatives drawn from perturbed positives that lost their label")
 
 
 def run(args: argparse.Namespace) -> int:
     cfg = PRESETS[args.preset]
     cfg = replace(cfg, **{k: v for k, v in (("steps", args.steps), ("minutes", args.minutes), ("seed", args.seed),
-                                            ("lr", args.lr)) if v is not None})
+                                            ("lr", args.lr), ("perturbed_share", args.perturbed_share))
+                            if v is not None})
     result = train(args.data, args.out, cfg, args.val_data, init=args.init)
     last = result["history"][-1] if result["history"] else {}
     print(json.dumps({"checkpoint": str(args.out), "steps": result["steps"], "minutes": result["seconds"] / 60,

@@ -153,3 +153,29 @@ def test_mined_samples_are_labelled_on_the_mesh_appended_to_the_object_and_train
     assert mine([tmp_path / "data"], tmp_path / "tiny.bin", 8, 2, 2, lambda m: None)["objects"] == 0  # resumed
     cfg = replace(PRESETS["tiny"], steps=8, val_every=8, mined_share=0.5)
     assert train([tmp_path / "data"], tmp_path / "mined.pt", cfg)["steps"] == 8
+
+
+def test_ranking_negatives_are_drawn_by_kind_in_the_shares_asked_for():
+    from energy_export.data import MINED, PERTURBED, Example
+    from energy_export.train import rank_loss
+
+    # 10 positives, and negatives of three kinds; each grasp's t[0] is its index
+    kind = np.array([0] * 10 + [0] * 20 + [PERTURBED] * 5 + [MINED] * 5)
+    g = len(kind)
+    ex = Example(cloud=np.zeros((4, 3), np.float32), R=np.tile(np.eye(3, dtype=np.float32), (g, 1, 1)),
+                 t=np.c_[np.arange(g), np.zeros((g, 2))].astype(np.float32), positive=np.arange(g) < 10,
+                 supported=np.ones(g, bool), is_part=False, kind=kind)
+
+    class Recorder:
+        def __call__(self, R, t, k, cloud):
+            self.index = t[:, 0].numpy().astype(int)
+            return torch.zeros(len(t))
+
+    model = Recorder()
+    rng = np.random.default_rng(0)
+    rank_loss(model, ex, 40, rng, {MINED: 0.25, PERTURBED: 0.5})
+    pos, neg = model.index[:40], model.index[40:]
+    assert (pos < 10).all() and (neg >= 10).all()
+    assert (kind[neg[:10]] == MINED).all() and (kind[neg[10:30]] == PERTURBED).all()
+    rank_loss(model, ex, 40, rng, {PERTURBED: 0.0})  # no share: negatives from all of them
+    assert set(kind[model.index[40:]]) == {0, PERTURBED, MINED}
