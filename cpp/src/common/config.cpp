@@ -91,6 +91,7 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   adds("arm-link-margin", cfg.selection.arm_links.margin, "m added to the URDF link radii in that check");
   adds("via-height", cfg.selection.approach.via_height, "m; the arm passes this far above the pre-grasp (0 = no via pose)");
   adds("part-reach", cfg.part_hit.reach, "m; a grasp is on Pt when its centre is this close to a Pt point");
+  adds("part-slack", cfg.part_hit.slack, "m; and at most this much farther from Pt than from P");
 
   DualArmConfig& u = cfg.dual;
   auto addu = adder("dual", "Dual-arm pair selection");

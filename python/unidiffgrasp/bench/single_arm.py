@@ -78,14 +78,14 @@ def simulate(scene_dir: Path, res_file: Path) -> dict:
 
 
 def run_trial(category: str, trial: int, methods: list[str], root: Path, extra: list[str], part_reach: float,
-              tag: str = "", sim: bool = False) -> dict:
+              tag: str = "", sim: bool = False, seed_offset: int = 0) -> dict:
     scene_dir = scene_for(category, trial, root)
     out = {}
     for m in methods:
         res_file = scene_dir / f"result_{m}{tag}.json"
         t0 = time.perf_counter()
         proc = subprocess.run([str(grasp_exe()), "--task", str(scene_dir / "task.json"), "--out", str(res_file),
-                               "--method", m, "--seed", str(trial), "--quiet", *extra], capture_output=True, text=True)
+                               "--method", m, "--seed", str(trial + seed_offset), "--quiet", *extra], capture_output=True, text=True)
         wall = time.perf_counter() - t0
         if proc.returncode != 0:
             raise RuntimeError(f"unidiff_grasp failed on {scene_dir}: {proc.stderr.strip()}")
@@ -162,6 +162,8 @@ def benchmark_parser(doc: str, categories: list[str], trials: int, methods: list
     ap.add_argument("--json", type=Path, default=None, help="also write the table here")
     ap.add_argument("--report", type=Path, default=None, help="write the table as markdown and a bar chart (PNG) here")
     ap.add_argument("--no-sim", action="store_true", help="skip the simulated execution (no GSR)")
+    ap.add_argument("--seed-offset", type=int, default=0,
+                    help="sampling seed of trial k is k + this (the scenes stay): the spread the sampler alone gives")
     ap.add_argument("extra", nargs="*", help="further unidiff_grasp flags (after --)")
     return ap
 
@@ -176,7 +178,8 @@ def run_benchmark(args: argparse.Namespace) -> dict[str, list[dict]]:
         t0 = time.monotonic()
         for cat in cats:
             for k in range(args.trials):
-                trials[cat].append(run_trial(cat, k, methods, root, args.extra, args.part_reach, sim=not args.no_sim))
+                trials[cat].append(run_trial(cat, k, methods, root, args.extra, args.part_reach, sim=not args.no_sim,
+                                             seed_offset=args.seed_offset))
             el = time.monotonic() - t0
             hits = {m: np.mean([t[m]["part_hit"] for t in trials[cat]]) for m in methods}
             print(f"{cat}: part hit " + ", ".join(f"{m} {v:.2f}" for m, v in hits.items()) + f" ({el:.0f} s)",
