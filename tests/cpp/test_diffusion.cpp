@@ -269,15 +269,20 @@ TEST(CollisionGuard, FindsEveryPointInsideABoxThroughItsGrid) {
     H.t = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).cast<float>();  // normalised units (0.1 m)
     const double scale = unitNormalisation().scale;
     int expected = 0;
+    double energy = 0;  // weight / 2 * depth^2 per point and box, depth to the nearest face in normalised units
     for (const GripperBox& b : gripper.boxes()) {
       const Isometry3 T = gripper.T_grasp_box(b, gripper.widthMax());
       const Eigen::Vector3d half = b.size / 2 + Eigen::Vector3d::Constant(cfg.margin_m);
       for (const auto& p : points) {
         const Eigen::Vector3d local = T.inverse() * (H.R.cast<double>().transpose() * (p - scale * H.t.cast<double>()));
-        expected += (local.cwiseAbs().array() < half.array()).all();
+        const Eigen::Vector3d slack = half - local.cwiseAbs();
+        if ((slack.array() <= 0).any()) continue;
+        ++expected;
+        energy += 0.5 * cfg.weight * std::pow(slack.minCoeff() / scale, 2);
       }
     }
     EXPECT_EQ(guard.pointsInside(H), expected) << "trial " << trial;
+    EXPECT_NEAR(guard.evaluate(H, nullptr), energy, 1e-3 * std::max(1.0, energy)) << "trial " << trial;
     inside_total += expected;
   }
   EXPECT_GT(inside_total, 500);  // the poses do put points inside boxes
