@@ -1,5 +1,6 @@
 #include "unidiff/diffusion/collision_guard.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -36,7 +37,12 @@ CollisionGuard::CollisionGuard(const std::vector<Eigen::Vector3d>& points_m, con
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   std::vector<int> next(cell_start_.begin(), cell_start_.end() - 1);
   points_.resize(3, static_cast<Eigen::Index>(pts.size()));
-  for (const auto& p : pts) points_.col(next[static_cast<std::size_t>(cellOf(p))]++) = p;
+  given_order_.resize(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const int column = next[static_cast<std::size_t>(cellOf(pts[i]))]++;
+    points_.col(column) = pts[i];
+    given_order_[static_cast<std::size_t>(column)] = static_cast<int>(i);
+  }
 }
 
 template <class Visit>
@@ -55,13 +61,13 @@ void CollisionGuard::forEachInside(const GraspPose& H, Visit visit) const {
         for (int j = cell_start_[static_cast<std::size_t>(row + lo.z())],
                  end = cell_start_[static_cast<std::size_t>(row + hi.z() + 1)];
              j < end; ++j) {
-          const Eigen::Vector3f p = points_.col(j);
-          const Eigen::Vector3f local = H.R.transpose() * (p - H.t) - b.centre;  // box frame
+          const Eigen::Vector3f q = H.R.transpose() * (points_.col(j) - H.t);  // grasp frame
+          const Eigen::Vector3f local = q - b.centre;                           // box frame
           const Eigen::Vector3f slack = b.half - local.cwiseAbs();
           if ((slack.array() <= 0.0f).any()) continue;
           int axis = 0;
           const float depth = slack.minCoeff(&axis);
-          visit(p, depth, axis, local[axis] >= 0.0f ? 1.0f : -1.0f);
+          visit(j, static_cast<int>(&b - boxes_.data()), depth, axis, local[axis] >= 0.0f ? 1.0f : -1.0f);
         }
       }
     }
@@ -69,25 +75,38 @@ void CollisionGuard::forEachInside(const GraspPose& H, Visit visit) const {
 }
 
 float CollisionGuard::evaluate(const GraspPose& H, PoseTangent* grad) const {
+  // The hits are summed in the order of the points as given, box by box, so
+  // that the sums (and the sampler's paths) do not depend on the grid.
+  struct Hit {
+    int point, box, column, axis;
+    float depth, sign;
+  };
+  thread_local std::vector<Hit> hits;
+  hits.clear();
+  forEachInside(H, [&](int column, int box, float depth, int axis, float sign) {
+    hits.push_back({given_order_[static_cast<std::size_t>(column)], box, column, axis, depth, sign});
+  });
+  std::sort(hits.begin(), hits.end(),
+            [](const Hit& a, const Hit& b) { return a.point != b.point ? a.point < b.point : a.box < b.box; });
   float energy = 0.0f;
   if (grad) grad->setZero();
-  forEachInside(H, [&](const Eigen::Vector3f& p, float depth, int axis, float sign) {
-    energy += 0.5f * weight_ * depth * depth;
+  for (const Hit& h : hits) {
+    energy += 0.5f * weight_ * h.depth * h.depth;
     if (grad) {
       // depth grows as the gripper moves along sign * n (n: the box axis in the
       // world): d depth/dt = sign n; rotating about the grasp origin moves the
       // point, relative to the gripper, by -dw x (p - t): d depth/dw = sign (p - t) x n.
-      const Eigen::Vector3f n = sign * H.R.col(axis);
-      grad->head<3>() += weight_ * depth * n;
-      grad->tail<3>() += weight_ * depth * (p - H.t).cross(n);
+      const Eigen::Vector3f n = h.sign * H.R.col(h.axis);
+      grad->head<3>() += weight_ * h.depth * n;
+      grad->tail<3>() += weight_ * h.depth * (points_.col(h.column) - H.t).cross(n);
     }
-  });
+  }
   return energy;
 }
 
 int CollisionGuard::pointsInside(const GraspPose& H) const {
   int n = 0;
-  forEachInside(H, [&](const Eigen::Vector3f&, float, int, float) { ++n; });
+  forEachInside(H, [&](int, int, float, int, float) { ++n; });
   return n;
 }
 

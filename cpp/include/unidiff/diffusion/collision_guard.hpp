@@ -52,7 +52,8 @@ class CollisionGuard : public SamplingGuard {
   struct Box {
     Eigen::Vector3f centre, half;  ///< grasp frame, normalised units, grown by the margin
   };
-  /// Calls visit(p, depth, axis, sign) for every point inside a box.
+  /// Calls visit(column, box, depth, axis, sign) for every point (column of
+  /// points_) inside a box.
   template <class Visit>
   void forEachInside(const GraspPose& H, Visit visit) const;
 
@@ -67,6 +68,7 @@ class CollisionGuard : public SamplingGuard {
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
   std::vector<int> cell_start_;  ///< points of cell c: columns [cell_start_[c], cell_start_[c + 1]) of points_
   Eigen::Matrix3Xf points_;      ///< normalised units, in cell order
+  std::vector<int> given_order_;  ///< index of each column of points_ among the points as given
 };
 
 }  // namespace unidiff
