@@ -179,3 +179,14 @@ def test_ranking_negatives_are_drawn_by_kind_in_the_shares_asked_for():
     assert (kind[neg[:10]] == MINED).all() and (kind[neg[10:30]] == PERTURBED).all()
     rank_loss(model, ex, 40, rng, {PERTURBED: 0.0})  # no share: negatives from all of them
     assert set(kind[model.index[40:]]) == {0, PERTURBED, MINED}
+
+
+def test_diagnosis_of_a_trained_energy_reports_minima_rankings_and_dsm_by_level(tiny_run, capsys):
+    from energy_export.diagnose import main as diagnose
+
+    root, _ = tiny_run
+    assert diagnose(["--checkpoint", str(root / "tiny.pt"), "--data", str(root / "data"), "--objects", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "turn about z 5 deg" in out and "perturbed positives" in out and "k 1.00 (sigma 200.0 mm)" in out
+    shares = [float(line.split()[-1]) for line in out.splitlines() if line.strip().startswith(("turn", "shift"))]
+    assert len(shares) == 15 and all(0.0 <= s <= 1.0 for s in shares)

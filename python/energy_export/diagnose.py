@@ -1,0 +1,134 @@
+"""Where a trained energy falls short, on held-out objects (first view of each).
+
+1. Are labelled positives local minima? Each positive is turned about its
+   grasp-frame axes through the grasp centre (x: across the pads, y: the
+   closing axis, z: the approach) and shifted along the closing axis; the
+   table gives the median of min(E(+move), E(-move)) - E(positive) and the
+   share of positives whose energy rose both ways. A minimum rises.
+2. Ranking AUC at k = 0 of each kind of labelled negative (antipodal
+   samples, near-surface samples, perturbed positives that lost their
+   label) against all positives.
+3. The denoising score-matching loss by noise level, its translational and
+   rotational parts: 1.0 is what a zero score gets.
+
+    python -m energy_export.diagnose --checkpoint CKPT --data DIR [--objects 40]
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from .data import PERTURBED, load_object, make_example, object_folders
+from .model import SCALE_M, sigma, so3_exp
+from .train import auc, energies_at_k0, load_checkpoint
+
+KIND_NAMES = {0: "antipodal samples", 1: "near-surface samples", PERTURBED: "perturbed positives"}
+
+
+def _rotation(axis: int, angle: float) -> np.ndarray:
+    w = np.zeros(3)
+    w[axis] = angle
+    return so3_exp(torch.from_numpy(w[None].astype(np.float32)))[0].numpy().astype(np.float64)
+
+
+def local_minima(model, examples, angles=(5, 10, 20, 30), shifts_mm=(2, 5, 10), per_object=64) -> list[tuple]:
+    """Rows (move, median dE, share higher) over the positives of the examples."""
+    c = model.grasp_centre.numpy().astype(np.float64)
+    moves = [(f"turn about {'xyz'[a]} {d} deg", ("turn", a, np.radians(d))) for a in range(3) for d in angles]
+    moves += [(f"shift along y {s} mm", ("shift", 1, s / 1000 / SCALE_M)) for s in shifts_mm]
+    deltas = {name: [] for name, _ in moves}
+    for ex in examples:
+        pos = np.flatnonzero(ex.positive & ex.supported)[:per_object]
+        if len(pos) == 0:
+            continue
+        R0, t0 = ex.R[pos].astype(np.float64), ex.t[pos].astype(np.float64)
+        centre = t0 + R0 @ c
+        cloud = torch.from_numpy(ex.cloud)
+
+        def energy(R, t):
+            with torch.no_grad():
+                return model(torch.from_numpy(R.astype(np.float32)), torch.from_numpy(t.astype(np.float32)),
+                             torch.zeros(len(R)), cloud).numpy()
+
+        e0 = energy(R0, t0)
+        for name, (kind, axis, amount) in moves:
+            both = []
+            for sign in (1, -1):
+                if kind == "turn":
+                    R = R0 @ _rotation(axis, sign * amount)
+                    both.append(energy(R, centre - R @ c))
+                else:
+                    both.append(energy(R0, t0 + sign * amount * R0[:, :, axis]))
+            deltas[name].append(np.minimum(*both) - e0)
+    rows = []
+    for name, _ in moves:
+        d = np.concatenate(deltas[name]) if deltas[name] else np.zeros(0)
+        rows.append((name, float(np.median(d)) if len(d) else float("nan"), float(np.mean(d > 0)) if len(d) else float("nan")))
+    return rows
+
+
+def auc_by_kind(model, examples) -> list[tuple]:
+    pos, neg = [], {k: [] for k in KIND_NAMES}
+    for ex in examples:
+        e = energies_at_k0(model, ex)
+        pos.append(e[ex.supported & ex.positive])
+        for k in neg:
+            neg[k].append(e[ex.supported & ~ex.positive & (ex.kind == k)])
+    P = np.concatenate(pos)
+    return [(KIND_NAMES[k], len(np.concatenate(v)), auc(np.concatenate(v), P)) for k, v in neg.items()]
+
+
+def dsm_by_level(model, examples, levels=(0.0, 0.1, 0.25, 0.5, 0.75, 1.0), n=64, seed=0) -> list[tuple]:
+    rng = np.random.default_rng(seed)
+    rows = []
+    for k_level in levels:
+        errs = []
+        for ex in examples:
+            pos = np.flatnonzero(ex.positive & ex.supported)
+            if len(pos) == 0:
+                continue
+            pick = rng.choice(pos, n)
+            k = torch.full((n,), float(k_level))
+            s = sigma(k, model.cfg)[:, None]
+            z = torch.from_numpy(rng.standard_normal((n, 6)).astype(np.float32))
+            R = so3_exp(s * z[:, 3:]) @ torch.from_numpy(ex.R[pick])
+            t = torch.from_numpy(ex.t[pick]) + s * z[:, :3]
+            _, g = model.energy_and_grad(R, t, k, torch.from_numpy(ex.cloud))
+            errs.append(((s * g - z) ** 2).detach().numpy())
+        e = np.concatenate(errs)
+        rows.append((k_level, float(sigma(k_level, model.cfg)) * SCALE_M * 1000, float(e[:, :3].mean()),
+                     float(e[:, 3:].mean())))
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--checkpoint", required=True, type=Path, help="checkpoint of `unidiffgrasp train`")
+    ap.add_argument("--data", required=True, type=Path, help="held-out dataset folder")
+    ap.add_argument("--objects", type=int, default=40, help="first this many objects (default: %(default)s)")
+    args = ap.parse_args(argv)
+    model, _ = load_checkpoint(args.checkpoint)
+    centre_m = model.grasp_centre.numpy() * SCALE_M
+    examples = [e for e in (make_example(load_object(f), 0, model.cfg, centre_m, None)
+                            for f in object_folders(args.data)[: args.objects]) if e is not None]
+    if not examples:
+        raise SystemExit(f"{args.data}: no labelled objects with a usable first view")
+    print(f"{args.checkpoint} on {len(examples)} held-out objects (first view)")
+    print("\n1. positives as minima: median of min(E(+move), E(-move)) - E(positive), share that rose")
+    for name, med, share in local_minima(model, examples):
+        print(f"  {name:<24} {med:+8.3f} {share:6.2f}")
+    print("\n2. ranking AUC at k = 0 against all positives")
+    for name, count, a in auc_by_kind(model, examples):
+        print(f"  {name:<24} {count:6d} negatives  AUC {a:.3f}")
+    print("\n3. denoising score-matching loss by noise level (1.0 = a zero score)")
+    for k, s_mm, lt, lr in dsm_by_level(model, examples):
+        print(f"  k {k:.2f} (sigma {s_mm:5.1f} mm)  translation {lt:.3f}  rotation {lr:.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
