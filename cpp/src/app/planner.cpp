@@ -67,8 +67,10 @@ Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidate
   std::vector<char> marked(static_cast<std::size_t>(dims.prod()), 0);
   for (const Eigen::AlignedBox3d& b : boxes) {
     const Eigen::Vector3i lo = cellOf(b.min()), hi = cellOf(b.max());
-    for (int x = lo.x(); x <= hi.x(); ++x)
-      for (int y = lo.y(); y <= hi.y(); ++y) std::fill_n(marked.begin() + static_cast<long>(at(x, y, lo.z())), hi.z() - lo.z() + 1, 1);
+    for (int x = lo.x(); x <= hi.x(); ++x) {
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        std::fill_n(marked.begin() + static_cast<long>(at(x, y, lo.z())), hi.z() - lo.z() + 1, char(1));
+    }
   }
   for (const auto& p : scene.points) {
     const Eigen::Vector3d x(p.x, p.y, p.z);

@@ -61,8 +61,8 @@ class CollisionGuard : public SamplingGuard {
   float weight_ = 0, k_max_ = 0;
   // The points sorted into a uniform grid of cubic cells (normalised units),
   // so a box tests only the points in the cells its world bounding box
-  // covers: the wrist alone spans 37 cm, and testing every point against
-  // every box was a third of a dual-arm plan.
+  // covers: the gripper spans 37 cm from the fingertips to the wrist, and
+  // testing every point against every box was 17% of the demo pot's plan.
   float cell_ = 0;
   Eigen::Vector3f grid_min_ = Eigen::Vector3f::Zero();
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
