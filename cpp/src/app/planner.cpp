@@ -1,6 +1,7 @@
 #include "unidiff/app/planner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <optional>
 
@@ -36,21 +37,36 @@ std::vector<Eigen::Vector3d> finitePoints(const Cloud& c) {
   return out;
 }
 
-/// The scene points that a candidate's open gripper may reach: those within
-/// 1 cm and `reach` (how far a candidate may still move) of the bounding box
-/// of one of its boxes, found through a grid of 2 cm cells. No other point
-/// can collide, and the collider is built on far fewer points: one bounding
-/// box over all the candidates held 144k of the demo pot's 186k points (its
-/// wrists point every way), and building on them took 0.1 s.
+/// The scene points that a candidate's open gripper may reach or hold: those
+/// within 1 cm and `reach` (how far a candidate may still move) of the
+/// bounding box of one of its boxes or of the closing region between its
+/// pads (placeBetweenPads reads what lies there), found through a grid of
+/// 2 cm cells. No other point can collide, and the collider is built on far
+/// fewer points: one bounding box over all the candidates held 144k of the
+/// demo pot's 186k points (its wrists point every way), and building on them
+/// took 0.1 s.
 Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidates, const GripperModel& gripper,
                      double reach) {
+  std::vector<std::array<Eigen::Vector3d, 8>> corners;  // grasp frame
+  for (const GripperBox& b : gripper.boxes()) {
+    corners.push_back(gripper.boxCorners(b, gripper.widthMax()));
+    if (b.name == "pad" && b.side > 0) {  // the closing region: the pad's extent in x and z, the open gap in y
+      std::array<Eigen::Vector3d, 8> region;
+      for (int k = 0; k < 8; ++k) {
+        region[static_cast<std::size_t>(k)] =
+            Eigen::Vector3d((k & 1 ? 0.5 : -0.5) * b.size.x(), (k & 2 ? 0.5 : -0.5) * gripper.widthMax(),
+                            b.z_centre + (k & 4 ? 0.5 : -0.5) * b.size.z());
+      }
+      corners.push_back(region);
+    }
+  }
   const Eigen::Vector3d grow = Eigen::Vector3d::Constant(0.01 + reach);
   std::vector<Eigen::AlignedBox3d> boxes;
   Eigen::AlignedBox3d all;
   for (const Candidate& c : candidates) {
-    for (const GripperBox& b : gripper.boxes()) {
+    for (const auto& box_corners : corners) {
       Eigen::AlignedBox3d box;
-      for (const Eigen::Vector3d& p : gripper.boxCorners(b, gripper.widthMax())) box.extend(c.T_base_grasp * p);
+      for (const Eigen::Vector3d& p : box_corners) box.extend(c.T_base_grasp * p);
       boxes.emplace_back(box.min() - grow, box.max() + grow);
       all.extend(boxes.back());
     }
