@@ -66,8 +66,8 @@ def local_minima(model, examples, angles=(5, 10, 20, 30), shifts_mm=(2, 5, 10), 
             deltas[name].append(np.minimum(*both) - e0)
     rows = []
     for name, _ in moves:
-        d = np.concatenate(deltas[name]) if deltas[name] else np.zeros(0)
-        rows.append((name, float(np.median(d)) if len(d) else float("nan"), float(np.mean(d > 0)) if len(d) else float("nan")))
+        d = np.concatenate(deltas[name]) if deltas[name] else np.full(1, np.nan)
+        rows.append((name, float(np.median(d)), float(np.mean(d > 0)) if not np.isnan(d).all() else float("nan")))
     return rows
 
 

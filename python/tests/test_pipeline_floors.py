@@ -45,6 +45,7 @@ def test_part_guidance_puts_more_samples_on_the_part_than_filtering(trials):
         return np.mean([trials[c, t][method]["sample_efficiency"] for c in cats for t in range(TRIALS)])
 
     for cat in SINGLE_ARM:  # a screwdriver's handle is most of it: filtering alone puts 0.7 there
-        print(f"{cat}: samples on Pt, part-guided {share('part-guided', [cat]):.2f}, filter {share('filter', [cat]):.2f}")
-        assert share("part-guided", [cat]) > share("filter", [cat]) + 0.1, cat
+        guided, filtered = share("part-guided", [cat]), share("filter", [cat])
+        print(f"{cat}: samples on Pt, part-guided {guided:.2f}, filter {filtered:.2f}")
+        assert guided > filtered + 0.1, cat
     assert share("part-guided", SINGLE_ARM) > share("filter", SINGLE_ARM) + 0.4

@@ -85,7 +85,8 @@ def run_trial(category: str, trial: int, methods: list[str], root: Path, extra: 
         res_file = scene_dir / f"result_{m}{tag}.json"
         t0 = time.perf_counter()
         proc = subprocess.run([str(grasp_exe()), "--task", str(scene_dir / "task.json"), "--out", str(res_file),
-                               "--method", m, "--seed", str(trial + seed_offset), "--quiet", *extra], capture_output=True, text=True)
+                               "--method", m, "--seed", str(trial + seed_offset), "--quiet", *extra],
+                              capture_output=True, text=True)
         wall = time.perf_counter() - t0
         if proc.returncode != 0:
             raise RuntimeError(f"unidiff_grasp failed on {scene_dir}: {proc.stderr.strip()}")
