@@ -48,17 +48,11 @@ std::vector<Eigen::Vector3d> finitePoints(const Cloud& c) {
 Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidates, const GripperModel& gripper,
                      double reach) {
   std::vector<std::array<Eigen::Vector3d, 8>> corners;  // grasp frame
-  for (const GripperBox& b : gripper.boxes()) {
-    corners.push_back(gripper.boxCorners(b, gripper.widthMax()));
-    if (b.name == "pad" && b.side > 0) {  // the closing region: the pad's extent in x and z, the open gap in y
-      std::array<Eigen::Vector3d, 8> region;
-      for (int k = 0; k < 8; ++k) {
-        region[static_cast<std::size_t>(k)] =
-            Eigen::Vector3d((k & 1 ? 0.5 : -0.5) * b.size.x(), (k & 2 ? 0.5 : -0.5) * gripper.widthMax(),
-                            b.z_centre + (k & 4 ? 0.5 : -0.5) * b.size.z());
-      }
-      corners.push_back(region);
-    }
+  for (const GripperBox& b : gripper.boxes()) corners.push_back(gripper.boxCorners(b, gripper.widthMax()));
+  if (const Eigen::AlignedBox3d region = gripper.closingRegion(); region.sizes().allFinite()) {
+    auto& region_corners = corners.emplace_back();
+    for (int k = 0; k < 8; ++k)
+      region_corners[static_cast<std::size_t>(k)] = region.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k));
   }
   const Eigen::Vector3d grow = Eigen::Vector3d::Constant(0.01 + reach);
   std::vector<Eigen::AlignedBox3d> boxes;

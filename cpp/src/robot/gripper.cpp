@@ -1,6 +1,7 @@
 #include "unidiff/robot/gripper.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "unidiff/common/error.hpp"
 #include "unidiff/common/paths.hpp"
@@ -65,6 +66,18 @@ Isometry3 GripperModel::T_grasp_box(const GripperBox& b, double width) const {
   const double y = b.side == 0 ? b.y_centre : b.side * (w / 2 + b.inner_offset + b.size.y() / 2);
   t.translation() = Eigen::Vector3d(0, y, b.z_centre);
   return t;
+}
+
+Eigen::AlignedBox3d GripperModel::closingRegion() const {
+  const double inf = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d half(inf, width_max_ / 2, inf), centre = Eigen::Vector3d::Zero();
+  for (const GripperBox& b : boxes_) {
+    if (b.name != "pad") continue;
+    half.x() = b.size.x() / 2;
+    half.z() = b.size.z() / 2;
+    centre.z() = b.z_centre;
+  }
+  return Eigen::AlignedBox3d(centre - half, centre + half);
 }
 
 std::pair<Eigen::Vector3d, Eigen::Vector3d> GripperModel::padCentres(double width) const {

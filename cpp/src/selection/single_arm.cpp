@@ -84,16 +84,12 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
 std::optional<std::pair<double, double>> closingSpan(const GripperModel& gripper,
                                                      const std::vector<Eigen::Vector3d>& points,
                                                      const Isometry3& T_base_grasp) {
-  const GripperBox* pad = nullptr;
-  for (const GripperBox& b : gripper.boxes())
-    if (b.name == "pad") pad = &b;
-  const double half_open = gripper.widthMax() / 2;
+  const Eigen::AlignedBox3d region = gripper.closingRegion();
   const Isometry3 T_grasp_base = T_base_grasp.inverse();
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const Eigen::Vector3d& p : points) {
     const Eigen::Vector3d q = T_grasp_base * p;
-    if (std::abs(q.y()) > half_open) continue;
-    if (pad && (std::abs(q.x()) > pad->size.x() / 2 || std::abs(q.z() - pad->z_centre) > pad->size.z() / 2)) continue;
+    if (!region.contains(q)) continue;
     lo = std::min(lo, q.y());
     hi = std::max(hi, q.y());
   }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "unidiff/common/transform.hpp"
 
 namespace unidiff {
@@ -47,6 +49,10 @@ class GripperModel {
   /// The 8 corners of box `b` in the grasp frame at pad gap `width`; corner k
   /// takes the +x half when bit 0 is set, +y for bit 1, +z for bit 2.
   std::array<Eigen::Vector3d, 8> boxCorners(const GripperBox& b, double width) const;
+  /// What the open pads close on, in the grasp frame: between the pad faces
+  /// (|y| <= widthMax / 2), within the pads' width (x) and length (z);
+  /// unbounded in x and z for a gripper without a "pad" box.
+  Eigen::AlignedBox3d closingRegion() const;
   /// Centres of the two pad faces (the contact points) in the grasp frame, +y first.
   std::pair<Eigen::Vector3d, Eigen::Vector3d> padCentres(double width) const;
 
