@@ -717,3 +717,16 @@ TEST(OcclusionShadow, APadInAHandlesUnseenUndersideCollidesOnlyWithTheShadow) {
   EXPECT_TRUE(truth.collides(low_pad_inside, open));
   EXPECT_FALSE(truth.collides(verticalSqueeze(0.0), open));
 }
+
+TEST(OcclusionShadow, HiddenDepthIsHowFarBehindTheNearestSurfaceOnItsRayAPointLies) {
+  const Eigen::Vector3d camera(0, 0, 1.0);
+  // A 4 cm square plate half a metre under the camera, a point every 2 mm.
+  std::vector<Eigen::Vector3d> plate;
+  for (double x = -0.02; x <= 0.02 + 1e-9; x += 0.002)
+    for (double y = -0.02; y <= 0.02 + 1e-9; y += 0.002) plate.emplace_back(x, y, 0.5);
+  EXPECT_NEAR(hiddenDepth(plate, camera, Eigen::Vector3d(0, 0, 0.45), 0.004), 0.05, 1e-9);   // 5 cm under it
+  EXPECT_NEAR(hiddenDepth(plate, camera, Eigen::Vector3d(0.01, 0, 0.3), 0.004), 0.2, 1e-3);  // off the axis
+  EXPECT_EQ(hiddenDepth(plate, camera, Eigen::Vector3d(0, 0, 0.6), 0.004), 0.0);    // in front of it
+  EXPECT_EQ(hiddenDepth(plate, camera, Eigen::Vector3d(0.05, 0, 0.45), 0.004), 0.0);  // beside its shadow
+  EXPECT_EQ(hiddenDepth({}, camera, Eigen::Vector3d(0, 0, 0.45), 0.004), 0.0);
+}

@@ -8,6 +8,7 @@
 #include "unidiff/dataset/grasp_label.hpp"
 #include "unidiff/selection/force_closure.hpp"
 #include "unidiff/selection/pad_contacts.hpp"
+#include "unidiff/selection/part_hit.hpp"
 #include "unidiff/selection/single_arm.hpp"
 #include "unidiff/collision/cloud_collider.hpp"
 #include "unidiff/collision/occlusion_shadow.hpp"
@@ -230,4 +231,34 @@ TEST(PlaceBetweenPads, RejectsNegativeOrNonFiniteSettings) {
     bad(c);
     EXPECT_THROW(c.validate(), InputError);
   }
+}
+
+TEST(PadsHiddenDepth, APadUnderAPlateSeenFromAboveIsHiddenByTheGapToThePlate) {
+  const GripperModel gripper = GripperModel::loadDefault();
+  const Eigen::Vector3d camera(0, 0, 1.0);
+  std::vector<Eigen::Vector3d> plate;  // 10 x 10 cm at z = 0, seen from above
+  for (double x = -0.05; x <= 0.05 + 1e-9; x += 0.002)
+    for (double y = -0.05; y <= 0.05 + 1e-9; y += 0.002) plate.emplace_back(x, y, 0.0);
+  // Approach along base +x (sideways), fingers closing along base z: the lower
+  // pad's far face is widthMax/2 + pad thickness under the centre.
+  Isometry3 T = Isometry3::Identity();
+  T.linear().col(0) = Eigen::Vector3d::UnitY();
+  T.linear().col(1) = Eigen::Vector3d::UnitZ();
+  T.linear().col(2) = Eigen::Vector3d::UnitX();
+  T.translation() = Eigen::Vector3d(0.0, 0.0, 0.0);  // centre at the plate: the lower pad under it
+  const double lower_face = gripper.widthMax() / 2 + 0.0065;
+  EXPECT_NEAR(padsHiddenDepth(gripper, plate, camera, T, 0.004), lower_face, 2e-3);
+  T.translation().z() = 0.04;  // both pads above the plate: nothing hides them
+  EXPECT_EQ(padsHiddenDepth(gripper, plate, camera, T, 0.004), 0.0);
+}
+
+TEST(OffPartPoints, TheObjectBeyondTheGapFromThePartAndTheDistanceToIt) {
+  std::vector<Eigen::Vector3d> P, Pt;
+  for (int i = 0; i <= 20; ++i) P.emplace_back(0.005 * i, 0, 0);  // a 10 cm rod, x = 0 .. 0.1
+  for (int i = 0; i <= 6; ++i) Pt.emplace_back(0.005 * i, 0, 0);  // its first 3 cm is the part
+  const std::vector<Eigen::Vector3d> rest = offPartPoints(P, Pt, 0.004);
+  ASSERT_EQ(rest.size(), 14u);  // x = 0.035 .. 0.1: 0.035 is 5 mm from the part's last point
+  EXPECT_NEAR(rest.front().x(), 0.035, 1e-12);
+  EXPECT_NEAR(nearestDistance(rest, Eigen::Vector3d(0.01, 0.0, 0.0)), 0.025, 1e-12);
+  EXPECT_TRUE(std::isinf(nearestDistance({}, Eigen::Vector3d::Zero())));
 }

@@ -116,6 +116,37 @@ TEST(Grounding, FlyingPixelsAtDepthEdgesAreDropped) {
   EXPECT_LT(shareInside(raw.object, s, {1, 2}, 0.004), 0.97);
 }
 
+TEST(Grounding, ThePartStaysInTheObjectCloudWhenTheObjectMasksCleanUpDropsIt) {
+  // The object mask's handle is cut off from the body by a 3-pixel gap, and
+  // clean-up keeps only components at least half the largest one's size: the
+  // handle's component goes, as a pan handle's does when its thin root lies
+  // on depth edges.
+  cv::Mat1b handle = labelMask(scene(), {2}), handle_inner;
+  cv::erode(handle, handle_inner, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7)));
+  ASSERT_GT(cv::countNonZero(handle_inner), 20);
+  GroundingInputs in = inputsFor(scene(), false);
+  cv::Mat1b object = labelMask(scene(), {1});
+  object |= handle_inner;
+  in.object_mask = NamedMask{object, "object"};
+  GroundingConfig cfg;
+  cfg.min_component_fraction = 0.5;
+  const GroundedScene g = ground(in, cfg);
+  ASSERT_EQ(g.parts.size(), 1u);
+  const double part_share = static_cast<double>(g.parts[0].size()) / static_cast<double>(g.parts[0].size() + g.object.size());
+  // P holds the handle about as densely as Pt does: every Pt point has a P point nearby.
+  EXPECT_GT(shareInside(g.object, scene(), {2}, 0.002), 0.3 * part_share);
+  std::size_t near = 0;
+  for (const auto& q : g.parts[0].points) {
+    for (const auto& p : g.object.points) {
+      if ((p.getVector3fMap() - q.getVector3fMap()).norm() < 0.006f) {
+        ++near;
+        break;
+      }
+    }
+  }
+  EXPECT_EQ(near, g.parts[0].size());
+}
+
 TEST(Grounding, BadMasksAreInputErrorsNamingTheMask) {
   const BoxScene& s = scene();
   GroundingInputs in = inputsFor(s, true);

@@ -251,6 +251,14 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   const CloudCollider scene = occupiedSpace(collision_model_, g.scene, shadow, candidates, cfg);
   timer.mark("scene_collider");
   const int centred = place(s, P, scene, object, norm, camera, cfg);
+  if (cfg.method == GraspMethod::PartGuided) {  // the risks selectSingleArm orders by
+    const std::vector<Eigen::Vector3d> rest = offPartPoints(object, finitePoints(g.parts.front()), cfg.selection.off_part_gap);
+    for (Candidate& c : s.candidates) {
+      c.off_part = nearestDistance(rest, c.T_base_grasp * gripper().graspCentre());
+      c.pads_hidden = padsHiddenDepth(gripper(), object, camera.T_base_camera.translation(), c.T_base_grasp,
+                                      cfg.selection.hidden_ray_radius);
+    }
+  }
   timer.mark("centring");
   const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links, &gripper());
   timer.mark("arm_collider");

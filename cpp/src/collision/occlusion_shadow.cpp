@@ -41,4 +41,20 @@ pcl::PointCloud<pcl::PointXYZ> occlusionShadow(const std::vector<Eigen::Vector3d
   return out;
 }
 
+double hiddenDepth(const std::vector<Eigen::Vector3d>& surface, const Eigen::Vector3d& camera_centre,
+                   const Eigen::Vector3d& x, double ray_radius) {
+  const Eigen::Vector3d ray = x - camera_centre;
+  const double range = ray.norm();
+  if (!(range > 0)) return 0.0;
+  const Eigen::Vector3d u = ray / range;
+  double deepest = 0.0;
+  for (const Eigen::Vector3d& p : surface) {
+    const Eigen::Vector3d v = p - camera_centre;
+    const double along = v.dot(u);
+    if (along >= range - deepest) continue;  // behind x, or no deeper than what was found
+    if ((v - along * u).squaredNorm() <= ray_radius * ray_radius) deepest = range - along;
+  }
+  return deepest;
+}
+
 }  // namespace unidiff

@@ -87,6 +87,10 @@ GroundedScene ground(const GroundingInputs& in, const GroundingConfig& cfg) {
       }
     }
     part_masks.push_back(cleanOrThrow(restricted, unreliable, cfg));
+    // The part belongs to the object even where the object mask's clean-up
+    // dropped it: a pan handle whose thin root lies on depth edges is a
+    // separate component, smaller than min_component_fraction of the body.
+    if (object_mask) *object_mask |= part_masks.back();
   }
   // One mask with two separate regions (a pot's two handles) is a semantic split.
   if (in.mode == ArmMode::Dual && part_masks.size() == 1) {

@@ -7,6 +7,7 @@
 #include <tuple>
 #include <utility>
 
+#include "unidiff/collision/occlusion_shadow.hpp"
 #include "unidiff/common/error.hpp"
 
 namespace unidiff {
@@ -62,7 +63,13 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
   SingleArmSelection out;
   std::vector<std::size_t> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return candidates[a].energy < candidates[b].energy; });
+  // Fewest risks first (near the rest of the object, pads deep in what the camera did not see), then by energy.
+  const auto key = [&](std::size_t i) {
+    const Candidate& c = candidates[i];
+    const int risks = int(!(c.off_part >= cfg.part_clearance)) + int(!(c.pads_hidden <= cfg.max_hidden_depth));
+    return std::make_pair(risks, c.energy);
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
   const double open = scene.model().gripper().widthMax();
   std::vector<std::size_t> clear;
   for (std::size_t i : order)
@@ -156,6 +163,35 @@ int placeBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gri
 double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp) {
   const auto extent = closingExtent(gripper, points, T_base_grasp);
   return extent ? std::clamp(*extent, gripper.widthMin(), gripper.widthMax()) : gripper.widthMax();
+}
+
+namespace {
+
+/// The boxes of the open pads, grasp frame.
+std::vector<Eigen::AlignedBox3d> openPads(const GripperModel& gripper) {
+  std::vector<Eigen::AlignedBox3d> pads;
+  for (const GripperBox& b : gripper.boxes()) {
+    if (b.name != "pad") continue;
+    Eigen::AlignedBox3d box;
+    for (const Eigen::Vector3d& c : gripper.boxCorners(b, gripper.widthMax())) box.extend(c);
+    pads.push_back(box);
+  }
+  return pads;
+}
+
+}  // namespace
+
+double padsHiddenDepth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& surface,
+                       const Eigen::Vector3d& camera_centre, const Isometry3& T_base_grasp, double ray_radius) {
+  double deepest = 0.0;
+  for (const Eigen::AlignedBox3d& box : openPads(gripper)) {
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d corner = T_base_grasp * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k));
+      deepest = std::max(deepest, hiddenDepth(surface, camera_centre, corner, ray_radius));
+    }
+    deepest = std::max(deepest, hiddenDepth(surface, camera_centre, T_base_grasp * box.center(), ray_radius));
+  }
+  return deepest;
 }
 
 bool squeezes(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp,

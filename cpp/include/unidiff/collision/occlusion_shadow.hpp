@@ -31,4 +31,11 @@ struct ShadowConfig {
 pcl::PointCloud<pcl::PointXYZ> occlusionShadow(const std::vector<Eigen::Vector3d>& surface,
                                                const Eigen::Vector3d& camera_centre, const ShadowConfig& cfg);
 
+/// How far the point `x` lies hidden behind `surface` as seen from
+/// `camera_centre`: the largest amount by which x is farther from the camera
+/// than a surface point whose ray passes within `ray_radius` of x (m, base
+/// frame); 0 when no surface point is in front of it.
+double hiddenDepth(const std::vector<Eigen::Vector3d>& surface, const Eigen::Vector3d& camera_centre,
+                   const Eigen::Vector3d& x, double ray_radius);
+
 }  // namespace unidiff

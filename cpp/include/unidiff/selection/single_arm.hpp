@@ -6,6 +6,7 @@
 // -z, on one IK branch, with the arm's links clear of the scene on the way;
 // both arms tried, the one with the larger joint-limit margin kept).
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,6 +57,19 @@ struct SelectionConfig {
   /// the mug's body does not do the task (the filter baseline always keeps
   /// only those; the object baseline never does).
   bool on_part_only = true;
+  /// Part-guided single-arm: the collision-free candidates are tried in the
+  /// order of how many of two risks they run, then of energy. (1) Their centre
+  /// lies within part_clearance of the rest of the object (P beyond
+  /// off_part_gap of Pt): a grasp at a mug handle's root has its centre on
+  /// the handle's cloud and a few millimetres from the body, and its pads
+  /// hold both. (2) Their open pads lie more than max_hidden_depth behind
+  /// the object's visible surface (padsHiddenDepth): a handle's own
+  /// thickness is fine, but a kettle handle seen past the body puts a pad
+  /// into the body's far side, which the camera did not see at all.
+  double part_clearance = 0.012;
+  double max_hidden_depth = 0.03;
+  double hidden_ray_radius = 0.004;  ///< m; a surface point hides what lies within this of its camera ray
+  double off_part_gap = 0.004;  ///< m; P points this close to a Pt point count as the part
   ApproachConfig approach;      ///< the via pose and the sampling of the arm's path
   ArmColliderConfig arm_links;  ///< the arm's links against the scene along that path
   /// Per solve. Restarts, not CPU time, bound it, so that the same inputs
@@ -72,6 +86,9 @@ struct Candidate {
   Isometry3 T_base_grasp = Isometry3::Identity();
   double energy = 0;       ///< E(H, 0, P)
   double energy_part = 0;  ///< E(H, 0, Pt) of its target region (part-guided sampling only)
+  /// m; from its centre to the rest of the object (offPartPoints), where that was measured
+  double off_part = std::numeric_limits<double>::infinity();
+  double pads_hidden = 0;  ///< m; how deep its open pads lie behind the object as the camera saw it (padsHiddenDepth)
 };
 
 struct ArmSolution {
@@ -143,6 +160,11 @@ int placeBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gri
                      const std::vector<Eigen::Vector3d>& seen, const Eigen::Vector3d& camera_centre,
                      const PadPlacementConfig& cfg,
                      const std::function<bool(const Isometry3& T_base_grasp)>& on_target = nullptr);
+
+/// The largest hiddenDepth of the open pads' corners and centres behind
+/// `surface` seen from `camera_centre`.
+double padsHiddenDepth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& surface,
+                       const Eigen::Vector3d& camera_centre, const Isometry3& T_base_grasp, double ray_radius);
 
 /// Whether the fingers squeeze what lies between them: its closingExtent is at
 /// least widthMin + min_squeeze.
