@@ -730,3 +730,20 @@ TEST(OcclusionShadow, HiddenDepthIsHowFarBehindTheNearestSurfaceOnItsRayAPointLi
   EXPECT_EQ(hiddenDepth(plate, camera, Eigen::Vector3d(0.05, 0, 0.45), 0.004), 0.0);  // beside its shadow
   EXPECT_EQ(hiddenDepth({}, camera, Eigen::Vector3d(0, 0, 0.45), 0.004), 0.0);
 }
+
+TEST(CloudCollider, AGraspFreeWhereItEndsCollidesOnAnApproachThatSweepsAPadThroughSomething) {
+  // A small block in the recess behind the +y pad (between the pad's face
+  // plane and the finger's inner face, 3.3 to 10.7 cm behind the tips): the
+  // open gripper at the grasp is clear of it, the pad coming down from the
+  // pre-grasp is not.
+  for (const Isometry3& W : scenePoses()) {
+    const Eigen::MatrixX3d cloud =
+        boxSurfaceCloud(W * translation(0.0, 0.032, -0.07), Eigen::Vector3d(0.01, 0.004, 0.01), 0.001);
+    const CloudCollider collider(model(), cloud);
+    EXPECT_FALSE(collider.collides(W, openWidth()));
+    EXPECT_FALSE(collider.collidesOnApproach(W, openWidth(), 0.10, 0.0));  // step 0: the grasp alone
+    EXPECT_TRUE(collider.collidesOnApproach(W, openWidth(), 0.10, 0.005));
+    // From a pre-grasp 2 cm back the pad stops short of it.
+    EXPECT_FALSE(collider.collidesOnApproach(W, openWidth(), 0.02, 0.005));
+  }
+}

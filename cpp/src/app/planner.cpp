@@ -40,13 +40,14 @@ std::vector<Eigen::Vector3d> finitePoints(const Cloud& c) {
 /// The scene points that a candidate's open gripper may reach or hold: those
 /// within 1 cm and `reach` (how far a candidate may still move) of the
 /// bounding box of one of its boxes or of the closing region between its
-/// pads (placeBetweenPads reads what lies there), found through a grid of
+/// pads (placeBetweenPads reads what lies there), swept `approach` back
+/// along its -z (the checked approach), found through a grid of
 /// 2 cm cells. No other point can collide, and the collider is built on far
 /// fewer points: one bounding box over all the candidates held 144k of the
 /// demo pot's 186k points (its wrists point every way), and building on them
 /// took 0.1 s.
 Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidates, const GripperModel& gripper,
-                     double reach) {
+                     double reach, double approach) {
   std::vector<std::array<Eigen::Vector3d, 8>> corners;  // grasp frame
   for (const GripperBox& b : gripper.boxes()) corners.push_back(gripper.boxCorners(b, gripper.widthMax()));
   if (const Eigen::AlignedBox3d region = gripper.closingRegion(); region.sizes().allFinite()) {
@@ -60,7 +61,10 @@ Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidate
   for (const Candidate& c : candidates) {
     for (const auto& box_corners : corners) {
       Eigen::AlignedBox3d box;
-      for (const Eigen::Vector3d& p : box_corners) box.extend(c.T_base_grasp * p);
+      for (const Eigen::Vector3d& p : box_corners) {  // at the grasp and at the start of its approach
+        box.extend(c.T_base_grasp * p);
+        box.extend(c.T_base_grasp * Eigen::Vector3d(p - approach * Eigen::Vector3d::UnitZ()));
+      }
       boxes.emplace_back(box.min() - grow, box.max() + grow);
       all.extend(boxes.back());
     }
@@ -120,7 +124,9 @@ CloudCollider occupiedSpace(const GripperCollisionModel& model, const Cloud& sce
                             const std::vector<Candidate>& candidates, const PlannerConfig& cfg) {
   Cloud occupied = scene;
   occupied += shadow;
-  return CloudCollider(model, cropToGrippers(occupied, candidates, model.gripper(), cfg.selection.placement.max_shift),
+  const double approach = cfg.collision.approach_step > 0 ? model.gripper().pregraspDistance() : 0.0;
+  return CloudCollider(model,
+                       cropToGrippers(occupied, candidates, model.gripper(), cfg.selection.placement.max_shift, approach),
                        cfg.collision);
 }
 

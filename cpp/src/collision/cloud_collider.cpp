@@ -90,6 +90,18 @@ bool CloudCollider::collides(const PlacedGripper& placed) const {
   return countPointsInside(placed, allowed) > allowed;
 }
 
+bool CloudCollider::collidesOnApproach(const Isometry3& T_base_grasp, double width, double distance,
+                                       double step) const {
+  PlacedGripper placed(model_);
+  const int steps = step > 0 ? static_cast<int>(std::ceil(distance / step - 1e-9)) : 0;
+  for (int k = 0; k <= steps; ++k) {
+    const double back = std::min(distance, k * step);
+    placed.place(T_base_grasp * Isometry3(Eigen::Translation3d(0, 0, -back)), width);
+    if (collides(placed)) return true;
+  }
+  return false;
+}
+
 std::size_t CloudCollider::countPointsInside(const Isometry3& T_base_grasp, double width,
                                              std::size_t stop_after) const {
   PlacedGripper placed(model_);

@@ -69,6 +69,8 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   auto addc = adder("collision", "Collision (gripper against the scene cloud)");
   addc("point-radius", cfg.collision.point_radius, "m; each scene point is a sphere of this radius");
   addc("allowed-points", cfg.collision.allowed_points, "scene points inside the gripper still counted as free (sensor noise)");
+  addc("approach-step", cfg.collision.approach_step,
+       "m; candidates are checked at this spacing along their approach from the pre-grasp (0 = at the grasp only)");
   addc("dual-clearance", cfg.collision.dual_clearance, "m; the two grippers of a pair closer than this collide");
   addc("shadow-depth", cfg.shadow.depth, "m; the camera's shadow this far behind P counts as occupied (0 = off)");
   addc("shadow-step", cfg.shadow.step, "m; spacing of the shadow points along each ray");

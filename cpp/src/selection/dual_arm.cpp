@@ -30,7 +30,8 @@ Kept pruneArm(Arm arm, const std::vector<Candidate>& candidates, const CloudColl
   const double open = scene.model().gripper().widthMax();
   KinematicsWorkspace ws(robot);
   for (std::size_t i : order) {
-    if (scene.collides(candidates[i].T_base_grasp, open)) continue;
+    if (scene.collidesOnApproach(candidates[i].T_base_grasp, open, pregrasp_distance, scene.config().approach_step))
+      continue;
     ++funnel.collision_free;
     if (static_cast<int>(kept.index.size()) >= cfg.pair_candidates || funnel.ik_tried >= cfg.max_ik_candidates) continue;
     ++funnel.ik_tried;

@@ -73,7 +73,8 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
   const double open = scene.model().gripper().widthMax();
   std::vector<std::size_t> clear;
   for (std::size_t i : order)
-    if (!scene.collides(candidates[i].T_base_grasp, open)) clear.push_back(i);
+    if (!scene.collidesOnApproach(candidates[i].T_base_grasp, open, pregrasp_distance, scene.config().approach_step))
+      clear.push_back(i);
   out.collision_free = static_cast<long>(clear.size());
   KinematicsWorkspace ws(robot);
   for (std::size_t i : clear) {

@@ -55,6 +55,12 @@ class CloudCollider {
   bool collides(const Isometry3& T_base_grasp, double width) const;
   /// The same for an already placed gripper (workspace; no allocation).
   bool collides(const PlacedGripper& placed) const;
+  /// Whether the open gripper (`width`) collides anywhere on its straight
+  /// approach: at T_base_grasp and backed off along its -z by `step`,
+  /// 2 `step`, ... up to `distance` (the pre-grasp; step <= 0 checks the
+  /// grasp alone). A grasp whose own pose is free but whose pad passes
+  /// through a mug's rim on the way down pushes the mug over before closing.
+  bool collidesOnApproach(const Isometry3& T_base_grasp, double width, double distance, double step) const;
 
   /// Number of distinct scene points inside (or, with a radius, touching) the
   /// gripper; counting stops once it exceeds `stop_after`.

@@ -14,6 +14,9 @@ struct CollisionConfig {
   /// m; two grippers (dual arm) closer than this count as colliding. 0 = only
   /// touching or overlapping boxes collide.
   double dual_clearance = 0.0;
+  /// m; candidates are checked along their approach from the pre-grasp at
+  /// this spacing (CloudCollider::collidesOnApproach); 0 = at the grasp only.
+  double approach_step = 0.005;
 
   /// Throws InputError naming the field when a value is negative or not finite.
   void validate() const;
