@@ -6,9 +6,9 @@ baseline's unconstrained sampling does.
 Three scenes per single-arm category (the benchmark's scenes, seeds 5000 +
 trial, each with its own instance, pose, distractors and depth noise), the
 binary's default flags and seeds. These are regression floors set below
-what these 21 scenes give (0.95 and 0.95) and the 70-scene screen (0.87 and
-0.87: README), not the issue's 0.95 targets, which the pipeline does not
-meet on the 70 scenes yet.
+what these 21 scenes give (1.00 and 1.00) and the 140-scene screen, 20 per
+category (0.99 and 0.99, each category 0.95 or more: README), allowing two
+misses of 21.
 """
 import numpy as np
 import pytest
@@ -18,8 +18,8 @@ from unidiffgrasp.bench.single_arm import SINGLE_ARM, run_trial
 from test_binary_handoff import grasp_exe
 
 TRIALS = 3
-PART_HIT_FLOOR = 0.80
-CFR_FLOOR = 0.80
+PART_HIT_FLOOR = 0.90
+CFR_FLOOR = 0.90
 
 
 @pytest.fixture(scope="module")

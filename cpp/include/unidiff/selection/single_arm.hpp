@@ -1,8 +1,9 @@
 #pragma once
 // Single-arm selection, robot-aware: of the sampled grasps (base frame), drop
 // those whose open gripper collides with the scene cloud (table and other
-// objects included), then, in order of increasing E(H, 0, P), the first one
-// that an arm reaches (IK at the grasp and at the pre-grasp, backed off along
+// objects included) at the grasp or on its approach, then, in order of
+// risks (SelectionConfig::part_clearance) and of increasing E(H, 0, P), the
+// first one that an arm reaches (IK at the grasp and at the pre-grasp, backed off along
 // -z, on one IK branch, with the arm's links clear of the scene on the way;
 // both arms tried, the one with the larger joint-limit margin kept).
 #include <functional>
@@ -40,7 +41,7 @@ struct PadPlacementConfig {
 };
 
 struct SelectionConfig {
-  int max_ik_candidates = 24;  ///< IK is tried on at most this many collision-free candidates (lowest energy first)
+  int max_ik_candidates = 24;  ///< IK is tried on at most this many collision-free candidates (in selection order)
   /// m; what lies between the open pads must be this much wider than the
   /// fully closed gap, or the fingers close on it without squeezing (the
   /// labels' width_ok). A mug handle 10 mm thick cannot be held across its
