@@ -290,9 +290,10 @@ TEST(CollisionGuard, FindsEveryPointInsideABoxThroughItsGrid) {
 
 TEST(CollisionGuard, MovesSamplesOffTheCloudWithoutLosingTheObject) {
   // On the parity cloud (an ellipsoid shell and a ring), plain sampling on
-  // the shipped weights leaves most grippers holding cloud points in a box;
-  // with the barrier most hold none, and as many still have the cloud
-  // between their pads (centre within the far-field radius).
+  // the shipped weights leaves four grippers in five holding cloud points in
+  // a box; with the barrier more than twice as many hold none, and those
+  // still have the cloud between their pads (centre within the far-field
+  // radius).
   const EnergyCloud P(cloud());
   const CollisionGuard guard(cloudMetres(), GripperModel::loadDefault(), unitNormalisation(), CollisionGuardConfig());
   struct Counts {
@@ -308,10 +309,20 @@ TEST(CollisionGuard, MovesSamplesOffTheCloudWithoutLosingTheObject) {
     }
     return c;
   };
-  const Counts without = count(sampleLangevin(energy(), P, nullptr, small(), 31));
-  const Counts with = count(sampleLangevin(energy(), P, nullptr, small(), 31, {&guard}));
-  EXPECT_GE(with.clear, without.clear + 10) << "without " << without.clear << ", with " << with.clear;
-  EXPECT_GE(with.grasps, without.grasps + 10) << "without " << without.grasps << ", with " << with.grasps;
+  // Pooled over two seeds of 96 samples: measured 38 of 192 clear without
+  // the barrier, 90 with it (the share of clear grippers 0.20 -> 0.47; per
+  // seed of 96, the gain was 17 to 31 over seeds 31-40). Floor: a gain of 0.15.
+  LangevinConfig cfg = small();
+  cfg.samples = 96;
+  Counts without, with;
+  for (const std::uint64_t seed : {31u, 32u}) {
+    const Counts a = count(sampleLangevin(energy(), P, nullptr, cfg, seed));
+    const Counts b = count(sampleLangevin(energy(), P, nullptr, cfg, seed, {&guard}));
+    without.clear += a.clear, without.grasps += a.grasps, with.clear += b.clear, with.grasps += b.grasps;
+  }
+  const int gain = static_cast<int>(0.15 * 2 * cfg.samples);
+  EXPECT_GE(with.clear, without.clear + gain) << "without " << without.clear << ", with " << with.clear;
+  EXPECT_GE(with.grasps, without.grasps + gain) << "without " << without.grasps << ", with " << with.grasps;
   // Off above k_max: a guard that never acts changes nothing.
   CollisionGuardConfig never;
   never.k_max = -1.0f;
