@@ -260,11 +260,26 @@ def test_depth_png_scene_gives_back_the_ply_points_and_its_task_names_it(tmp_pat
 
 
 def test_committed_demo_scenes_are_what_make_demos_renders(tmp_path, rig):
-    """demo/mug and demo/pot are the committed outputs of demo/make_demos.sh (seeds 7 and 35)."""
+    """demo/mug and demo/pot are the committed outputs of demo/make_demos.sh (seeds 7 and 35).
+
+    Images are compared by their pixels: numpy's vectorised maths differs in
+    the last bit from one CPU to another, which moves a value lying on a
+    rounding boundary by one count (measured: 54-68 depth pixels of 921,600,
+    1-3 colour values, between two development machines). Everything else
+    is byte for byte.
+    """
     repo = Path(__file__).resolve().parents[2]
     cfg = SceneConfig(distractors=(2, 2), depth_png=True)
     for name, category, seed in [("mug", "mug", 7), ("pot", "pot", 35)]:
         make_scene(category, seed, tmp_path / name, cfg, rig)
         rendered = sorted(p.relative_to(tmp_path / name) for p in (tmp_path / name).rglob("*") if p.is_file())
         for f in rendered:  # (the folder may also hold what the README's commands write: result.json, render.png)
-            assert (repo / "demo" / name / f).read_bytes() == (tmp_path / name / f).read_bytes(), f"demo/{name}/{f}"
+            committed, fresh = repo / "demo" / name / f, tmp_path / name / f
+            if f.suffix != ".png":
+                assert committed.read_bytes() == fresh.read_bytes(), f"demo/{name}/{f}"
+                continue
+            a = cv2.imread(str(committed), cv2.IMREAD_UNCHANGED).astype(np.int64)
+            b = cv2.imread(str(fresh), cv2.IMREAD_UNCHANGED).astype(np.int64)
+            assert a.shape == b.shape, f"demo/{name}/{f}"
+            off = np.abs(a - b)
+            assert off.max() <= 1 and (off > 0).mean() < 1e-3, f"demo/{name}/{f}: {(off > 0).sum()} values off"
