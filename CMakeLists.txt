@@ -17,7 +17,11 @@ option(UNIDIFF_WERROR "Treat warnings as errors" OFF)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common io filters kdtree search features segmentation sample_consensus)
+# The library uses OpenCV's core and imgproc; PNG files go through libpng
+# (io/png.hpp: Debian's imgcodecs links ~130 more libraries, 0.1 s of every
+# start). The tests write their fixtures with imgcodecs.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(PNG REQUIRED)
 find_package(Bullet REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(orocos_kdl REQUIRED)
@@ -64,7 +68,7 @@ target_compile_definitions(unidiff PUBLIC ${PCL_DEFINITIONS}
   UNIDIFF_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 target_compile_options(unidiff PRIVATE ${UNIDIFF_WARNINGS})
 target_link_libraries(unidiff PUBLIC
-  Eigen3::Eigen fcl ${PCL_LIBRARIES} ${OpenCV_LIBS}
+  Eigen3::Eigen fcl ${PCL_LIBRARIES} opencv_core opencv_imgproc PNG::PNG
   ${BULLET_LIBRARIES} ${BULLET_HACD_LIBRARY} ${BULLET_CONVEXDECOMPOSITION_LIBRARY}
   ${urdfdom_LIBRARIES} ${orocos_kdl_LIBRARIES} NLopt::nlopt_cxx
   nlohmann_json::nlohmann_json CLI11::CLI11 Qhull::qhull_r Threads::Threads OpenMP::OpenMP_CXX)
@@ -83,7 +87,7 @@ include(GoogleTest)
 file(GLOB UNIDIFF_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/support/*.cpp)
 add_library(unidiff_test_support STATIC ${UNIDIFF_TEST_SUPPORT})
 target_include_directories(unidiff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
-target_link_libraries(unidiff_test_support PUBLIC unidiff GTest::gtest)
+target_link_libraries(unidiff_test_support PUBLIC unidiff GTest::gtest opencv_imgcodecs)
 target_compile_options(unidiff_test_support PRIVATE ${UNIDIFF_WARNINGS})
 target_compile_definitions(unidiff_test_support PUBLIC
   UNIDIFF_GRASP_EXE="$<TARGET_FILE:unidiff_grasp>"

@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 DEBS=(build-essential cmake ninja-build pkg-config
       libeigen3-dev libfcl-dev libpcl-dev libopencv-dev libbullet-dev libbullet-extras-dev
       liburdfdom-dev liborocos-kdl-dev libnlopt-cxx-dev libgtest-dev nlohmann-json3-dev
-      libcli11-dev libqhull-dev)
+      libcli11-dev libqhull-dev libpng-dev)
 
 missing=()
 for p in "${DEBS[@]}"; do

@@ -12,6 +12,7 @@
 #include "unidiff/common/paths.hpp"
 #include "unidiff/io/atomic_write.hpp"
 #include "unidiff/io/overlay.hpp"
+#include "unidiff/io/png.hpp"
 #include "unidiff/sim/frame_renderer.hpp"
 #include "unidiff/sim/grasp_execution.hpp"
 
@@ -49,7 +50,7 @@ int main(int argc, char** argv) {
       on_frame = [&](const GraspSimulation& s) {
         char name[32];
         std::snprintf(name, sizeof name, "frame_%04d.png", frame++);
-        writeImageAtomic(std::filesystem::path(frames_dir) / name, renderFrame(s));
+        writePngAtomic(std::filesystem::path(frames_dir) / name, renderFrame(s));
       };
     }
     const SimOutcome o = sim.execute(plan, on_frame);

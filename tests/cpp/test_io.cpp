@@ -13,6 +13,7 @@
 #include "unidiff/common/error.hpp"
 #include "unidiff/common/transform.hpp"
 #include "unidiff/io/mask.hpp"
+#include "unidiff/io/png.hpp"
 #include "unidiff/io/result.hpp"
 #include "unidiff/io/scene_cloud.hpp"
 #include "unidiff/io/task.hpp"
@@ -188,12 +189,52 @@ TEST(DepthImage, BadDepthOrColourImagesNameTheFileAndTheProblem) {
     std::ofstream f(depth, std::ios::binary);
     f << "\x89PNG not really";
   }
-  expectInputError([&] { readScene({depth, std::nullopt, 1e-3}, cam); }, "depth.png", "not an image");
+  expectInputError([&] { readScene({depth, std::nullopt, 1e-3}, cam); }, "depth.png", "not a readable PNG");
   cv::imwrite(depth.string(), cv::Mat1w(3, 4, std::uint16_t(500)));
   expectInputError([&] { readScene({depth, dir / "rgb.png", 1e-3}, cam); }, "rgb.png", "file not found");
   cv::imwrite((dir / "rgb.png").string(), cv::Mat3b(2, 4, cv::Vec3b(0, 0, 0)));
   expectInputError([&] { readScene({depth, dir / "rgb.png", 1e-3}, cam); }, "rgb.png", "4 x 2 but the depth image is 4 x 3");
   expectInputError([&] { readScene({depth, std::nullopt, -1.0}, cam); }, "depth.png", "depth unit");
+}
+
+TEST(Png, ReadsWhatOpenCvWroteExactlyAndOpenCvReadsWhatItWrites) {
+  TempDir dir;
+  cv::Mat1w deep(7, 9);
+  cv::randu(deep, 0, 65536);
+  deep(0, 0) = 0, deep(6, 8) = 65535;
+  cv::imwrite((dir / "d.png").string(), deep);
+  const cv::Mat d = readPng(dir / "d.png");
+  ASSERT_EQ(d.type(), CV_16UC1);
+  EXPECT_EQ(cv::countNonZero(d != deep), 0);  // depth counts as stored: no gamma, no byte swap
+
+  cv::Mat3b bgr(5, 6);
+  cv::randu(bgr, 0, 256);
+  cv::imwrite((dir / "c.png").string(), bgr);
+  const cv::Mat c = readPng(dir / "c.png");
+  ASSERT_EQ(c.type(), CV_8UC3);
+  EXPECT_EQ(cv::norm(c, bgr, cv::NORM_INF), 0.0);  // BGR order kept
+  EXPECT_EQ(cv::norm(readPngColour(dir / "c.png"), bgr, cv::NORM_INF), 0.0);
+  cv::imwrite((dir / "g.png").string(), cv::Mat1b(2, 3, std::uint8_t(77)));
+  EXPECT_EQ(readPngColour(dir / "g.png")(1, 2), cv::Vec3b(77, 77, 77));
+
+  writePngAtomic(dir / "w.png", bgr);
+  EXPECT_EQ(cv::norm(cv::imread((dir / "w.png").string(), cv::IMREAD_UNCHANGED), bgr, cv::NORM_INF), 0.0);
+}
+
+TEST(Png, TruncatedOrForeignFilesNameTheFile) {
+  TempDir dir;
+  cv::Mat1w deep(40, 50);
+  cv::randu(deep, 0, 65536);  // incompressible, so that the cut falls inside the pixel data
+  std::vector<uchar> bytes;
+  cv::imencode(".png", deep, bytes);
+  std::ofstream(dir / "cut.png", std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
+                                                         static_cast<std::streamsize>(bytes.size() / 2));
+  expectInputError([&] { readPng(dir / "cut.png"); }, "cut.png", "corrupt PNG");
+  cv::imwrite((dir / "j.jpg").string(), cv::Mat3b(4, 4, cv::Vec3b(1, 2, 3)));
+  expectInputError([&] { readPng(dir / "j.jpg"); }, "j.jpg", "not a readable PNG");
+  expectInputError([&] { readPng(dir / "none.png"); }, "none.png", "file not found");
+  EXPECT_THROW(writePngAtomic(dir / "missing" / "w.png", cv::Mat3b(2, 2)), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "missing"));
 }
 
 TEST(SceneCloud, APlyWithoutXyzIsAnError) {

@@ -23,6 +23,7 @@
 #include "unidiff/io/gripper_mesh.hpp"
 #include "unidiff/io/mask.hpp"
 #include "unidiff/io/overlay.hpp"
+#include "unidiff/io/png.hpp"
 #include "unidiff/io/result.hpp"
 #include "unidiff/io/task.hpp"
 
@@ -139,7 +140,7 @@ void renderPlan(const std::filesystem::path& file, const SceneScan& scan, const 
     status += ": " + r.reason;
   }
   cv::putText(img, status, cv::Point(20, 80), cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
-  writeImageAtomic(file, img);
+  writePngAtomic(file, img);
 }
 
 int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanner& planner) {

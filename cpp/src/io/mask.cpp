@@ -1,18 +1,13 @@
 #include "unidiff/io/mask.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "unidiff/common/error.hpp"
+#include "unidiff/io/png.hpp"
 
 namespace unidiff {
 
 cv::Mat1b readMask(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(name, "file not found");
-  const cv::Mat img = cv::imread(name, cv::IMREAD_UNCHANGED);
-  if (img.empty()) throw InputError(name, "not a readable image");
+  const cv::Mat img = readPng(file);
   std::vector<cv::Mat> channels;
   cv::split(img, channels);
   if (channels.size() == 4 || channels.size() == 2) channels.pop_back();  // alpha is not the mask

@@ -4,10 +4,8 @@
 #include <cmath>
 #include <optional>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "unidiff/io/atomic_write.hpp"
 
 namespace unidiff {
 
@@ -91,10 +89,6 @@ void addInset(cv::Mat3b& image, const Cloud& points_base, const Camera& camera, 
   zoom.copyTo(image(dst));
   cv::rectangle(image, dst, cv::Scalar(255, 255, 255), 2);
   cv::rectangle(image, roi, cv::Scalar(255, 255, 255), 1);
-}
-
-void writeImageAtomic(const std::filesystem::path& file, const cv::Mat& image) {
-  writeAtomically(file, [&](const std::filesystem::path& tmp) { return cv::imwrite(tmp.string(), image); });
 }
 
 }  // namespace unidiff

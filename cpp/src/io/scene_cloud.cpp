@@ -12,9 +12,9 @@
 #include <pcl/conversions.h>
 #include <pcl/console/print.h>
 #include <pcl/io/ply_io.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "unidiff/common/error.hpp"
+#include "unidiff/io/png.hpp"
 
 namespace unidiff {
 
@@ -217,11 +217,8 @@ SceneScan readSceneCloud(const std::filesystem::path& file) {
 SceneScan readDepthImage(const std::filesystem::path& depth, double depth_unit_m, const Camera& camera,
                          const std::optional<std::filesystem::path>& colour) {
   const std::string name = depth.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(depth, ec)) throw InputError(name, "file not found");
   if (!(depth_unit_m > 0) || !std::isfinite(depth_unit_m)) throw InputError(name, "the depth unit must be positive metres per count");
-  const cv::Mat img = cv::imread(name, cv::IMREAD_UNCHANGED);
-  if (img.empty()) throw InputError(name, "not an image OpenCV can read (a depth scene is a 16-bit PNG)");
+  const cv::Mat img = readPng(depth);
   if (img.depth() != CV_16U || img.channels() != 1) {
     throw InputError(name, "a depth image must be 16-bit single-channel, this one has " + std::to_string(img.channels()) +
                                " channel(s) of " + std::to_string(8 * img.elemSize1()) + " bits");
@@ -256,9 +253,7 @@ SceneScan readDepthImage(const std::filesystem::path& depth, double depth_unit_m
   cloud.is_dense = valid == cloud.size();
   if (colour) {
     const std::string cname = colour->string();
-    if (!std::filesystem::is_regular_file(*colour, ec)) throw InputError(cname, "file not found");
-    const cv::Mat rgb = cv::imread(cname, cv::IMREAD_COLOR);
-    if (rgb.empty()) throw InputError(cname, "not an image OpenCV can read");
+    const cv::Mat3b rgb = readPngColour(*colour);
     if (rgb.cols != img.cols || rgb.rows != img.rows) {
       throw InputError(cname, "the colour image is " + std::to_string(rgb.cols) + " x " + std::to_string(rgb.rows) +
                                   " but the depth image is " + std::to_string(img.cols) + " x " + std::to_string(img.rows));

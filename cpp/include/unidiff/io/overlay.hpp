@@ -1,6 +1,5 @@
 #pragma once
 // Pictures of what the planner saw and chose, drawn into the scene image.
-#include <filesystem>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -27,8 +26,5 @@ void drawGripper(cv::Mat3b& image, const GripperModel& gripper, const Isometry3&
 /// enlarged by `margin` of its size), magnified, into the image's lower-left
 /// corner with a frame: a close-up of the object next to the whole scene.
 void addInset(cv::Mat3b& image, const Cloud& points_base, const Camera& camera, double margin = 0.6, int size = 400);
-
-/// Writes a PNG whole or not at all (temporary file + rename); InputError naming the file.
-void writeImageAtomic(const std::filesystem::path& file, const cv::Mat& image);
 
 }  // namespace unidiff
