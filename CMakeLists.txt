@@ -105,3 +105,15 @@ foreach(test_src ${UNIDIFF_TESTS})
   add_dependencies(${test_name} unidiff_grasp unidiff_sim unidiff_bench)
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The single-arm pipeline's floors on 140 procedural scenes (issue 5): the
+# scenes come from the Python world generator, so this test runs pytest in
+# the virtual environment scripts/setup.sh makes, on this build's binary.
+# About 6 minutes on 2 cores, alone; left out of the sanitizer run (-LE pipeline).
+add_test(NAME PipelineFloors.TwentyScenesPerSingleArmCategory
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python -m pytest -q -s -p no:cacheprovider
+                 ${CMAKE_CURRENT_SOURCE_DIR}/python/tests/test_pipeline_floors.py
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(PipelineFloors.TwentyScenesPerSingleArmCategory PROPERTIES
+  LABELS pipeline RUN_SERIAL TRUE TIMEOUT 1800
+  ENVIRONMENT "UNIDIFF_GRASP_EXE=$<TARGET_FILE:unidiff_grasp>")

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs the whole test suite: the C++ tests (CTest) and the Python tests (pytest).
+# Runs the whole test suite: the C++ tests and the pipeline floors (CTest),
+# then the Python tests (pytest).
 #   scripts/test.sh              Release build in build/
 #   scripts/test.sh --sanitize   the C++ tests once more under AddressSanitizer
 #                                and UndefinedBehaviorSanitizer (build-asan/)
@@ -11,7 +12,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   cmake --build build-asan -j"$(nproc)"
   # PCL/VTK and OpenMP runtimes keep some allocations until exit: leaks are not checked here.
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
+    ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -LE pipeline
   exit 0
 fi
 
@@ -20,7 +21,8 @@ cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 
 set +e
-.venv/bin/python -m pytest -q python/tests
+# (CTest has run test_pipeline_floors.py already.)
+.venv/bin/python -m pytest -q python/tests --ignore=python/tests/test_pipeline_floors.py
 rc=$?
 set -e
 # pytest exits 5 when it collected no test: that is a failure here too.

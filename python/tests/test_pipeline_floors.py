@@ -1,14 +1,19 @@
 """The single-arm pipeline end to end on procedural scenes, judged on their
-ground truth: part hit and collision-free rate above statistical floors,
-and part guidance putting more of its samples on Pt than the filter
-baseline's unconstrained sampling does.
+ground truth: part hit and collision-free rate above the issue's floors, and
+part guidance putting more of its samples on Pt than the filter baseline's
+unconstrained sampling does.
 
-Three scenes per single-arm category (the benchmark's scenes, seeds 5000 +
-trial, each with its own instance, pose, distractors and depth noise), the
-binary's default flags and seeds. These are regression floors set below
-what these 21 scenes give (1.00 and 1.00) and the 140-scene screen, 20 per
-category (0.99 and 0.99, each category 0.95 or more: README), allowing two
-misses of 21.
+Twenty scenes per single-arm category, 140 in all (the benchmark's scenes,
+seeds 5000 + trial, each with its own instance, pose, distractors and depth
+noise), the binary's default flags and seeds; the filter baseline on the
+first three of each category. The floors are the issue's, 0.95 over all
+140, and a regression floor of 0.80 (four misses of 20) in every category.
+Measured on the 2-core AMD EPYC development VM: part hit 0.986, CFR 0.957
+(138 and 134 of 140); the lowest categories mug (part hit 0.95, CFR 0.85)
+and kettle (CFR 0.85). The same planner on the earlier development VM (another
+CPU, whose maths differs in the last bits) gave 0.99 and 0.99. CTest runs this file
+(label "pipeline", 6 minutes); scripts/test.sh keeps it out of the plain
+pytest run so that it runs once.
 """
 import numpy as np
 import pytest
@@ -17,32 +22,40 @@ from unidiffgrasp.bench.single_arm import SINGLE_ARM, run_trial
 
 from test_binary_handoff import grasp_exe
 
-TRIALS = 3
-PART_HIT_FLOOR = 0.90
-CFR_FLOOR = 0.90
+TRIALS = 20
+FILTER_TRIALS = 3
+FLOOR = 0.95
+CATEGORY_FLOOR = 0.80
 
 
 @pytest.fixture(scope="module")
 def trials(tmp_path_factory):
     grasp_exe()  # fails clearly when the binary is not built
     root = tmp_path_factory.mktemp("floors")
-    return {(c, t): run_trial(c, t, ["part-guided", "filter"], root, [], part_reach=0.02)
+    return {(c, t): run_trial(c, t, ["part-guided", "filter"] if t < FILTER_TRIALS else ["part-guided"], root, [],
+                              part_reach=0.02)
             for c in SINGLE_ARM for t in range(TRIALS)}
 
 
 def test_part_guided_grasps_land_on_the_part_and_clear_the_mesh(trials):
-    rows = [r["part-guided"] for r in trials.values()]
-    part_hit = np.mean([r["part_hit"] for r in rows])
-    cfr = np.mean([r["collision_free"] for r in rows])
-    misses = sorted(f"{c}_{t:03d}" for (c, t), r in trials.items() if not r["part-guided"]["part_hit"])
-    print(f"part-guided on {len(rows)} scenes: part hit {part_hit:.2f}, CFR {cfr:.2f}; part missed in {misses}")
-    assert part_hit >= PART_HIT_FLOOR, misses
-    assert cfr >= CFR_FLOOR
+    def rate(key, cats):
+        return np.mean([trials[c, t]["part-guided"][key] for c in cats for t in range(TRIALS)])
+
+    for cat in SINGLE_ARM:
+        misses = [t for t in range(TRIALS) if not trials[cat, t]["part-guided"]["part_hit"]]
+        print(f"{cat}: part hit {rate('part_hit', [cat]):.2f}, CFR {rate('collision_free', [cat]):.2f}, "
+              f"part missed in trials {misses}")
+    part_hit, cfr = rate("part_hit", SINGLE_ARM), rate("collision_free", SINGLE_ARM)
+    print(f"part-guided on {len(trials)} scenes: part hit {part_hit:.3f}, CFR {cfr:.3f}")
+    assert part_hit >= FLOOR and cfr >= FLOOR
+    for cat in SINGLE_ARM:
+        assert rate("part_hit", [cat]) >= CATEGORY_FLOOR, cat
+        assert rate("collision_free", [cat]) >= CATEGORY_FLOOR, cat
 
 
 def test_part_guidance_puts_more_samples_on_the_part_than_filtering(trials):
     def share(method, cats):
-        return np.mean([trials[c, t][method]["sample_efficiency"] for c in cats for t in range(TRIALS)])
+        return np.mean([trials[c, t][method]["sample_efficiency"] for c in cats for t in range(FILTER_TRIALS)])
 
     for cat in SINGLE_ARM:  # a screwdriver's handle is most of it: filtering alone puts 0.7 there
         guided, filtered = share("part-guided", [cat]), share("filter", [cat])
