@@ -10,9 +10,12 @@
 
 namespace unidiff {
 
-/// The image as the file stores it: 8 or 16 bits per channel (16-bit values
-/// as stored), 1 (grey), 2 (grey, alpha), 3 (BGR) or 4 (BGRA) channels;
-/// palette images come as their colours. Throws InputError naming the file
+/// The image as the file stores it: 8 or 16 bits per channel, 1 (grey), 2
+/// (grey, alpha), 3 (BGR) or 4 (BGRA) channels; palette images come as their
+/// colours. 16-bit values come as stored (libpng's "linear" format), unless
+/// the file carries a gAMA or sRGB chunk, which libpng then applies (depth
+/// writers such as OpenCV, PIL and this project's write none), or an alpha
+/// channel, by which they come multiplied. Throws InputError naming the file
 /// when it is missing, not a PNG, or corrupt.
 cv::Mat readPng(const std::filesystem::path& file);
 
