@@ -64,11 +64,13 @@ struct SelectionConfig {
   /// off_part_gap of Pt): a grasp at a mug handle's root has its centre on
   /// the handle's cloud and a few millimetres from the body, and its pads
   /// hold both. (2) Their open pads lie more than max_hidden_depth behind
-  /// the object's visible surface (padsHiddenDepth): a handle's own
-  /// thickness is fine, but a kettle handle seen past the body puts a pad
-  /// into the body's far side, which the camera did not see at all.
+  /// the object's visible surface (padsHiddenDepth): within the shadow's
+  /// depth (OcclusionShadowConfig::depth, 15 mm, about a handle's
+  /// thickness) the scene check has tested the pad against the shadow, but
+  /// deeper it has had nothing to test it against, and a kettle handle seen
+  /// past the body, or a mug's, puts a pad into the body's unseen far side.
   double part_clearance = 0.012;
-  double max_hidden_depth = 0.03;
+  double max_hidden_depth = 0.015;
   double hidden_ray_radius = 0.004;  ///< m; a surface point hides what lies within this of its camera ray
   double off_part_gap = 0.004;  ///< m; P points this close to a Pt point count as the part
   ApproachConfig approach;      ///< the via pose and the sampling of the arm's path
