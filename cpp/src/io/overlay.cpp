@@ -6,7 +6,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-
 namespace unidiff {
 
 cv::Mat3b sceneImage(const SceneScan& scan, const Camera& camera) {

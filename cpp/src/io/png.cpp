@@ -47,8 +47,8 @@ cv::Mat finish(PngImage& png, const std::filesystem::path& file, png_uint_32 for
 cv::Mat readPng(const std::filesystem::path& file) {
   PngImage png;
   begin(png, file);
-  // The file's own format (16-bit files are "linear": read without any gamma
-  // change), with colours in OpenCV's BGR order and palettes expanded.
+  // The file's own format (16-bit files come "linear", see the header), with
+  // colours in OpenCV's BGR order and palettes expanded.
   png_uint_32 format = png.image.format & ~static_cast<png_uint_32>(PNG_FORMAT_FLAG_COLORMAP);
   if (format & PNG_FORMAT_FLAG_COLOR) format |= PNG_FORMAT_FLAG_BGR;
   return finish(png, file, format);
