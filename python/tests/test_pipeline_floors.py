@@ -13,9 +13,8 @@ Measured on the 2-core AMD EPYC development VM: part hit 0.986, CFR 0.979
 (CFR 0.90). The planner before pads hidden 15 mm (not 30) behind the
 visible surface counted as a risk gave 0.986 and 0.957 here, and 0.99 and
 0.99 on the earlier development VM (another CPU, whose maths differs in the
-last bits). CTest runs this file
-(label "pipeline", 6 minutes); scripts/test.sh keeps it out of the plain
-pytest run so that it runs once.
+last bits). CTest runs this file (label "pipeline", 6 minutes);
+scripts/test.sh keeps it out of the plain pytest run so that it runs once.
 """
 import numpy as np
 import pytest
