@@ -33,8 +33,21 @@ def test_tally_reads_a_keep_folder_per_method_and_names_what_stopped_the_arms(tm
     trial("mug_001", "part-guided", {"status": "ok"},
           _sim(approach_position_error=0.2, approach_contacts=["left_wrist|table", "left_gripper_l_finger|target"]))
     trial("mug_001", "filter", {"status": "no_grasp"}, None)
-    counts, blockers = tally(tmp_path)
+    counts, blockers = tally([tmp_path])
     assert counts["part-guided"] == {"lifted and held": 1, "arm stopped short": 1}
     assert counts["filter"] == {"no grasp": 1}
     assert blockers["part-guided"] == {"left_wrist|table": 1}
-    assert tally(tmp_path, ["filter"])[0].keys() == {"filter"}
+    assert tally([tmp_path], ["filter"])[0].keys() == {"filter"}
+
+
+def test_part_guided_lifts_are_tallied_by_the_chosen_grasps_pad_patch(tmp_path):
+    for scene, patch, success in [("a", 5e-4, True), ("b", 4e-4, False), ("c", 1e-4, False), ("d", None, True)]:
+        d = tmp_path / scene
+        d.mkdir()
+        result = {"status": "ok", "selection": {} if patch is None else {"patch_area_m2": patch}}
+        (d / "result_part-guided.json").write_text(json.dumps(result))
+        (d / "result_part-guided_sim.json").write_text(json.dumps(_sim(success=success)))
+    c = tally([tmp_path])[0]["part-guided"]
+    assert (c["patch >= 3 cm^2"], c["patch >= 3 cm^2: lifted"]) == (2, 1)
+    assert (c["patch < 3 cm^2"], c["patch < 3 cm^2: lifted"]) == (1, 0)
+    assert c["lifted and held"] == 2 and c["slipped"] == 2

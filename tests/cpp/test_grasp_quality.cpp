@@ -96,6 +96,55 @@ TEST(PadContacts, ABoxWiderThanTheOpeningOrBesideTheFingersIsNoGrasp) {
   EXPECT_FALSE(pc.within_pads);
 }
 
+TEST(PadContacts, AFlatFaceGivesTheLargePatchAnEdgeAThinStrip) {
+  const GripperModel g = GripperModel::loadDefault();
+  const Eigen::Vector3d centre = g.graspCentre();
+  // A bar 30 mm along x with a 20 x 20 mm cross-section, its surface every 1 mm, at the grasp centre.
+  const SurfacePoints bar = boxSurface(centre - Eigen::Vector3d(0.015, 0.01, 0.01), centre + Eigen::Vector3d(0.015, 0.01, 0.01), 0.001);
+  std::vector<Eigen::Vector3d> square, turned;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (std::size_t i = 0; i < bar.size(); ++i) {
+    square.push_back(bar.point(i));
+    turned.push_back(centre + R * (bar.point(i) - centre));
+  }
+  const double tolerance = 0.003;
+  // Square to the pads, each pad closes on a 30 x 20 mm face.
+  EXPECT_NEAR(largestPatchArea(g, square, Isometry3::Identity(), tolerance), 0.030 * 0.020, 1e-9);
+  // Turned by 45 degrees about x, each pad meets an edge: the faces leave it at 45 degrees, so within 3 mm
+  // of the edge they span 2 x 3 mm of z.
+  EXPECT_NEAR(largestPatchArea(g, turned, Isometry3::Identity(), tolerance), 0.030 * 0.006, 0.030 * 0.002);
+  // Seen from one side only (the +y half), the seen face still gives its patch; beside the pads, nothing does.
+  std::vector<Eigen::Vector3d> seen;
+  for (const Eigen::Vector3d& p : square)
+    if (p.y() > centre.y()) seen.push_back(p);
+  EXPECT_NEAR(largestPatchArea(g, seen, Isometry3::Identity(), tolerance), 0.030 * 0.020, 1e-9);
+  EXPECT_EQ(largestPatchArea(g, square, Isometry3(Eigen::Translation3d(0.1, 0, 0)), tolerance), 0.0);
+}
+
+TEST(SelectionOrder, RisksFirstThenAPadPatchThenEnergy) {
+  SelectionConfig cfg;
+  auto candidate = [](double energy, double off_part, double hidden, double patch) {
+    Candidate c;
+    c.energy = energy;
+    c.off_part = off_part;
+    c.pads_hidden = hidden;
+    c.patch_area = patch;
+    return c;
+  };
+  const double far = 0.05, near = 0.005, shallow = 0.005, deep = 0.03, wide = 6e-4, thin = 1e-4;
+  const std::vector<Candidate> cs = {
+      candidate(-6.0, near, shallow, wide),  // 0: one risk (centred near the rest of the object)
+      candidate(-5.0, far, shallow, thin),   // 1: no risk, thin patch
+      candidate(-4.0, far, shallow, wide),   // 2: no risk, wide patch
+      candidate(-4.5, far, shallow, wide),   // 3: no risk, wide patch, lower energy than 2
+      candidate(-7.0, near, deep, wide),     // 4: both risks
+      candidate(-3.0, far, shallow, std::numeric_limits<double>::infinity()),  // 5: patch not measured (baselines)
+  };
+  EXPECT_EQ(selectionOrder(cs, cfg), (std::vector<std::size_t>{1, 3, 2, 5, 0, 4}));  // the default: energy alone
+  cfg.min_patch_area = 3e-4;
+  EXPECT_EQ(selectionOrder(cs, cfg), (std::vector<std::size_t>{3, 2, 5, 1, 0, 4}));
+}
+
 namespace {
 /// Both faces of an upright plate 12 mm thick (y = +-6 mm), 6 x 6 cm, every 1 mm.
 pcl::PointCloud<pcl::PointXYZ> plate() {

@@ -10,6 +10,7 @@
 #include "unidiff/collision/cloud_collider.hpp"
 #include "unidiff/diffusion/langevin.hpp"
 #include "unidiff/energy/energy_cloud.hpp"
+#include "unidiff/selection/pad_contacts.hpp"
 #include "unidiff/selection/part_hit.hpp"
 #include "unidiff/selection/single_arm.hpp"
 #include "unidiff/selection/surface_points.hpp"
@@ -259,10 +260,12 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   const int centred = place(s, P, scene, object, norm, camera, cfg);
   if (cfg.method == GraspMethod::PartGuided) {  // the risks selectSingleArm orders by
     const std::vector<Eigen::Vector3d> rest = offPartPoints(object, finitePoints(g.parts.front()), cfg.selection.off_part_gap);
+    const std::vector<Eigen::Vector3d> dense = finitePoints(g.object_dense);
     for (Candidate& c : s.candidates) {
       c.off_part = nearestDistance(rest, c.T_base_grasp * gripper().graspCentre());
       c.pads_hidden = padsHiddenDepth(gripper(), object, camera.T_base_camera.translation(), c.T_base_grasp,
                                       cfg.selection.hidden_ray_radius);
+      c.patch_area = largestPatchArea(gripper(), dense, c.T_base_grasp, cfg.stability.contacts.patch_tolerance);
     }
   }
   timer.mark("centring");
@@ -291,7 +294,15 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
                                                "(IK, and its links clear of the scene on the way)";
     return;
   }
-  r.grasps.push_back(graspResult(candidates[*sel.chosen], *sel.solution, camera, object, 0));
+  const Candidate& chosen = candidates[*sel.chosen];
+  r.grasps.push_back(graspResult(chosen, *sel.solution, camera, object, 0));
+  if (cfg.method == GraspMethod::PartGuided) {  // what selectionOrder ranked it by (inf, unmeasured, is written null)
+    r.selection = {{"rule", cfg.selection.min_patch_area > 0 ? "fewest_risks_then_pad_patch_then_energy"
+                                                              : "fewest_risks_then_energy"},
+                   {"off_part_m", chosen.off_part},
+                   {"pads_hidden_m", chosen.pads_hidden},
+                   {"patch_area_m2", chosen.patch_area}};
+  }
   r.status = ResultStatus::Ok;
 }
 

@@ -28,9 +28,12 @@ cv::Mat1b cleanOrThrow(const NamedMask& m, const cv::Mat1b& unreliable, const Gr
   return c;
 }
 
-Cloud cleanPoints(const Cloud& raw, int target, const GroundingConfig& cfg, const std::string& name) {
-  Cloud c = removeStatisticalOutliers(raw, cfg.outlier_neighbours, cfg.outlier_std_ratio);
-  c = voxelDownsampleToCount(c, target);
+/// `raw` without its statistical outliers (kept in `dense` when given), down-sampled to about `target` points.
+Cloud cleanPoints(const Cloud& raw, int target, const GroundingConfig& cfg, const std::string& name,
+                  Cloud* dense = nullptr) {
+  Cloud inliers = removeStatisticalOutliers(raw, cfg.outlier_neighbours, cfg.outlier_std_ratio);
+  Cloud c = voxelDownsampleToCount(inliers, target);
+  if (dense) *dense = std::move(inliers);
   if (static_cast<int>(c.size()) < cfg.min_points) {
     throw InputError(name, "only " + std::to_string(c.size()) + " valid points after clean-up (need " +
                                std::to_string(cfg.min_points) + ")");
@@ -134,8 +137,8 @@ GroundedScene ground(const GroundingInputs& in, const GroundingConfig& cfg) {
   out.counts["object_points_raw"] = static_cast<long long>(object_raw.size());
 
   // --- clean-up (PCL) ---------------------------------------------------------
-  out.object = cleanPoints(object_raw, cfg.object_points,
-                           cfg, in.object_mask ? in.object_mask->name : in.part_masks.front().name);
+  out.object = cleanPoints(object_raw, cfg.object_points, cfg,
+                           in.object_mask ? in.object_mask->name : in.part_masks.front().name, &out.object_dense);
   for (std::size_t i = 0; i < parts_raw.size(); ++i) {
     const std::string& name = in.part_masks[std::min(i, in.part_masks.size() - 1)].name;
     out.parts.push_back(cleanPoints(parts_raw[i], cfg.part_points, cfg, name));

@@ -139,4 +139,31 @@ PadContacts findPadContacts(const GripperModel& gripper, const SurfacePoints& su
   return out;
 }
 
+double largestPatchArea(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points,
+                        const Isometry3& T_base_grasp, double tolerance) {
+  const Zone pad = zoneOf(gripper, "pad");
+  const double half_open = gripper.widthMax() / 2;
+  const Isometry3 T_grasp_base = T_base_grasp.inverse();
+  // Points farther than this from the pad zone's centre cannot lie in it.
+  const Eigen::Vector3d centre = T_base_grasp * Eigen::Vector3d(0, 0, (pad.z_lo + pad.z_hi) / 2);
+  const double reach2 = pad.half_x * pad.half_x + half_open * half_open + std::pow((pad.z_hi - pad.z_lo) / 2, 2);
+  std::vector<Eigen::Vector3d> between;
+  for (const Eigen::Vector3d& p : points) {
+    if ((p - centre).squaredNorm() > reach2) continue;
+    const Eigen::Vector3d q = T_grasp_base * p;
+    if (pad.contains(q, half_open)) between.push_back(q);
+  }
+  if (between.empty()) return 0.0;
+  double largest = 0.0;
+  for (const double side : {1.0, -1.0}) {
+    double first = -std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& q : between) first = std::max(first, side * q.y());
+    Eigen::AlignedBox2d patch;
+    for (const Eigen::Vector3d& q : between)
+      if (side * q.y() >= first - tolerance) patch.extend(Eigen::Vector2d(q.x(), q.z()));
+    largest = std::max(largest, patch.sizes().prod());
+  }
+  return largest;
+}
+
 }  // namespace unidiff

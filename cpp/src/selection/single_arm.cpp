@@ -57,19 +57,23 @@ std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspa
   return best;
 }
 
+std::vector<std::size_t> selectionOrder(const std::vector<Candidate>& candidates, const SelectionConfig& cfg) {
+  std::vector<std::size_t> order(candidates.size());
+  std::iota(order.begin(), order.end(), 0);
+  const auto key = [&](std::size_t i) {
+    const Candidate& c = candidates[i];
+    const int risks = int(!(c.off_part >= cfg.part_clearance)) + int(!(c.pads_hidden <= cfg.max_hidden_depth));
+    return std::make_tuple(risks, !(c.patch_area >= cfg.min_patch_area), c.energy);
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  return order;
+}
+
 SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, const CloudCollider& scene,
                                    const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg,
                                    const ArmCollider* arm_links) {
   SingleArmSelection out;
-  std::vector<std::size_t> order(candidates.size());
-  std::iota(order.begin(), order.end(), 0);
-  // Fewest risks first (near the rest of the object, pads deep in what the camera did not see), then by energy.
-  const auto key = [&](std::size_t i) {
-    const Candidate& c = candidates[i];
-    const int risks = int(!(c.off_part >= cfg.part_clearance)) + int(!(c.pads_hidden <= cfg.max_hidden_depth));
-    return std::make_pair(risks, c.energy);
-  };
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  const std::vector<std::size_t> order = selectionOrder(candidates, cfg);
   const double open = scene.model().gripper().widthMax();
   std::vector<std::size_t> clear;
   for (std::size_t i : order)

@@ -16,7 +16,13 @@ outcome, in this order:
 * slipped: the object left a finger during the lift or the hold, or did
   not rise far enough.
 
-    python -m unidiffgrasp.bench.outcomes KEEP_DIR [--methods part-guided,filter]
+Part-guided single-arm results also say how large a patch the chosen
+grasp's better pad closes on (``selection.patch_area_m2``, measured on the
+object's dense cloud); the lift rate is printed on either side of the
+planner's threshold (``--selection.min-patch-area``, 3 cm^2). Several KEEP
+folders (runs with other seeds) are tallied together.
+
+    python -m unidiffgrasp.bench.outcomes KEEP_DIR [KEEP_DIR ...] [--methods part-guided,filter]
 """
 
 from __future__ import annotations
@@ -46,11 +52,18 @@ def outcome(result: dict, sim: dict | None) -> str:
     return "slipped"
 
 
-def tally(keep: Path, methods: list[str] | None = None) -> tuple[dict[str, Counter], dict[str, Counter]]:
-    """Per method: outcome counts, and what stopped the arms that stopped short (robot-contact pairs)."""
+PATCH_M2 = 3e-4  # the planner's default --selection.min-patch-area
+
+
+def tally(keeps: list[Path], methods: list[str] | None = None) -> tuple[dict[str, Counter], dict[str, Counter]]:
+    """Per method: outcome counts, and what stopped the arms that stopped short (robot-contact pairs).
+
+    Counts under "patch >= ..." / "patch < ..." tally the trials with a
+    measured pad patch, "...: lifted" those of them that lifted and held.
+    """
     counts: dict[str, Counter] = defaultdict(Counter)
     blockers: dict[str, Counter] = defaultdict(Counter)
-    for result_file in sorted(keep.glob("*/result_*.json")):
+    for result_file in sorted(f for keep in keeps for f in keep.glob("*/result_*.json")):
         if result_file.stem.endswith("_sim"):
             continue
         method = result_file.stem[len("result_"):]
@@ -58,8 +71,14 @@ def tally(keep: Path, methods: list[str] | None = None) -> tuple[dict[str, Count
             continue
         sim_file = result_file.with_name(result_file.stem + "_sim.json")
         sim = json.loads(sim_file.read_text()) if sim_file.exists() else None
-        o = outcome(json.loads(result_file.read_text()), sim)
+        result = json.loads(result_file.read_text())
+        o = outcome(result, sim)
         counts[method][o] += 1
+        patch = result.get("selection", {}).get("patch_area_m2")
+        if patch is not None and o != "no grasp":
+            side = f"patch >= {PATCH_M2 * 1e4:g} cm^2" if patch >= PATCH_M2 else f"patch < {PATCH_M2 * 1e4:g} cm^2"
+            counts[method][side] += 1
+            counts[method][side + ": lifted"] += o == "lifted and held"
         if o == "arm stopped short":
             touched = [c for c in sim.get("approach_contacts", []) if "target" not in c] or ["the target only"]
             blockers[method].update(touched)
@@ -68,17 +87,22 @@ def tally(keep: Path, methods: list[str] | None = None) -> tuple[dict[str, Count
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("keep", type=Path, help="a benchmark's --keep folder")
+    ap.add_argument("keep", type=Path, nargs="+", help="a benchmark's --keep folder (several: tallied together)")
     ap.add_argument("--methods", default=None, help="comma-separated methods (default: all found)")
     args = ap.parse_args(argv)
     counts, blockers = tally(args.keep, args.methods.split(",") if args.methods else None)
     if not counts:
-        print(f"{args.keep}: no kept results", file=sys.stderr)
+        print(f"{' '.join(map(str, args.keep))}: no kept results", file=sys.stderr)
         return 1
     print(f"{'outcome':<20}" + "".join(f"{m:>16}" for m in counts))
     for o in OUTCOMES:
         print(f"{o:<20}" + "".join(f"{counts[m][o]:>16}" for m in counts))
-    print(f"{'trials':<20}" + "".join(f"{sum(counts[m].values()):>16}" for m in counts))
+    print(f"{'trials':<20}" + "".join(f"{sum(counts[m][o] for o in OUTCOMES):>16}" for m in counts))
+    for m, c in counts.items():
+        sides = sorted(k for k in c if k.startswith("patch") and not k.endswith("lifted"))
+        if sides:
+            print(f"{m}, lifted by the larger pad patch: " +
+                  "; ".join(f"{k[len('patch '):]}: {c[k + ': lifted']} of {c[k]}" for k in sides))
     for m, b in blockers.items():
         print(f"{m}: arms stopped short touched " + ", ".join(f"{k} ({v})" for k, v in b.most_common()))
     return 0

@@ -34,6 +34,10 @@ struct GroundingInputs {
 
 struct GroundedScene {
   Cloud object;               ///< P: cleaned, down-sampled (base frame)
+  /// P before its down-sampling: every observed point of the object, outliers
+  /// removed (base frame), where selection needs the surface at the camera's
+  /// resolution (the pads' contact patches: largestPatchArea).
+  Cloud object_dense;
   std::vector<Cloud> parts;   ///< Pt, or Pt1 Pt2 when two named regions are given (base frame)
   Cloud scene;                ///< every valid point, voxel-filtered, table included (base frame)
   std::optional<Regions> regions;  ///< dual-arm target regions

@@ -37,4 +37,15 @@ struct PadContacts {
 PadContacts findPadContacts(const GripperModel& gripper, const SurfacePoints& surface, const Isometry3& T_base_grasp,
                             double open_width, const PadContactConfig& cfg = {});
 
+/// How large a patch the better-placed pad closes on: the area (m^2) of the
+/// rectangle in the pad plane (grasp x-z) around its first-touch patch, the
+/// `points` (base frame) in the pads' closing region within `tolerance` of the
+/// first touch, the larger of the two pads' (0 when nothing lies there).
+/// Normals are not needed: on one view a flat wall facing a pad shows as a
+/// wide patch at one depth, a sloping or curved side as a rim of a few points.
+/// A pad that closes on a line or a point holds the object less well as it
+/// rises (SelectionConfig::min_patch_area says what was measured).
+double largestPatchArea(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points,
+                        const Isometry3& T_base_grasp, double tolerance);
+
 }  // namespace unidiff

@@ -2,8 +2,8 @@
 // Single-arm selection, robot-aware: of the sampled grasps (base frame), drop
 // those whose open gripper collides with the scene cloud (table and other
 // objects included) at the grasp or on its approach, then, in order of
-// risks (SelectionConfig::part_clearance) and of increasing E(H, 0, P), the
-// first one that an arm reaches (IK at the grasp and at the pre-grasp, backed off along
+// risks, of the pads' contact patches and of increasing E(H, 0, P)
+// (selectionOrder), the first one that an arm reaches (IK at the grasp and at the pre-grasp, backed off along
 // -z, on one IK branch, with the arm's links clear of the scene on the way;
 // both arms tried, the one with the larger joint-limit margin kept).
 #include <functional>
@@ -59,8 +59,8 @@ struct SelectionConfig {
   /// only those; the object baseline never does).
   bool on_part_only = true;
   /// Part-guided single-arm: the collision-free candidates are tried in the
-  /// order of how many of two risks they run, then of energy. (1) Their centre
-  /// lies within part_clearance of the rest of the object (P beyond
+  /// order of how many of two risks they run (selectionOrder). (1) Their
+  /// centre lies within part_clearance of the rest of the object (P beyond
   /// off_part_gap of Pt): a grasp at a mug handle's root has its centre on
   /// the handle's cloud and a few millimetres from the body, and its pads
   /// hold both. (2) Their open pads lie more than max_hidden_depth behind
@@ -71,6 +71,14 @@ struct SelectionConfig {
   /// past the body, or a mug's, puts a pad into the body's unseen far side.
   double part_clearance = 0.012;
   double max_hidden_depth = 0.015;
+  /// m^2; among candidates of as many risks, those whose larger pad patch
+  /// (largestPatchArea on the dense object cloud, P before down-sampling) is
+  /// at least this go first (0 = energy alone, the default). Over 7 seed
+  /// sets of the 35 Table 1 scenes, executed grasps whose patch was at least
+  /// 3 cm^2 lifted 0.80 of the time, the others 0.43; but preferring them
+  /// within a run moved GSR by +0.01 (4 seed sets, 0.615 -> 0.623): the
+  /// link is mostly the scenes', not the grasps'. Off until that changes.
+  double min_patch_area = 0.0;
   double hidden_ray_radius = 0.004;  ///< m; a surface point hides what lies within this of its camera ray
   double off_part_gap = 0.004;  ///< m; P points this close to a Pt point count as the part
   ApproachConfig approach;      ///< the via pose and the sampling of the arm's path
@@ -92,6 +100,8 @@ struct Candidate {
   /// m; from its centre to the rest of the object (offPartPoints), where that was measured
   double off_part = std::numeric_limits<double>::infinity();
   double pads_hidden = 0;  ///< m; how deep its open pads lie behind the object as the camera saw it (padsHiddenDepth)
+  /// m^2; the larger of its pads' first-touch patches (largestPatchArea), where that was measured
+  double patch_area = std::numeric_limits<double>::infinity();
 };
 
 struct ArmSolution {
@@ -126,6 +136,11 @@ struct SingleArmSelection {
   long collision_free = 0;             ///< candidates whose open gripper is clear of the scene
   long ik_tried = 0;                   ///< candidates given to IK
 };
+
+/// The order selectSingleArm tries `candidates` in: fewest of the two risks
+/// first (SelectionConfig::part_clearance, max_hidden_depth), within that
+/// those whose larger pad patch is at least min_patch_area, then by E(H, 0, P).
+std::vector<std::size_t> selectionOrder(const std::vector<Candidate>& candidates, const SelectionConfig& cfg);
 
 SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, const CloudCollider& scene,
                                    const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg,
