@@ -25,11 +25,18 @@ int main(int argc, char** argv) {
                "unidiff_sim"};
   std::string scene_dir, result_file, out_file, frames_dir;
   bool quiet = false;
+  SimConfig cfg;
   app.add_option("--scene", scene_dir, "scene folder with gt/gt.json and the object meshes")->required();
   app.add_option("--result", result_file, "result.json of unidiff_grasp (status ok)")->required();
   app.add_option("--out", out_file, "write the outcome here (unidiffgrasp.sim_outcome v1)");
   app.add_option("--frames", frames_dir, "write PNG frames (every 0.1 s simulated) into this folder");
   app.add_flag("--quiet", quiet, "print nothing on success");
+  app.add_option("--time-step", cfg.time_step, "s; the fixed physics step (the convergence study's knob)")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-5, 0.1));
+  app.add_option("--solver-iterations", cfg.solver_iterations, "constraint solver iterations per step")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
 
   return runCliProgram("unidiff_sim", app, argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
@@ -43,7 +50,7 @@ int main(int argc, char** argv) {
     const GraspPlan plan = readGraspPlan(result_file, robot);
     const SceneTruth scene = loadSceneTruth(scene_dir);
 
-    GraspSimulation sim(scene, robot, gripper, SimConfig());
+    GraspSimulation sim(scene, robot, gripper, cfg);
     int frame = 0;
     std::function<void(const GraspSimulation&)> on_frame;
     if (!frames_dir.empty()) {

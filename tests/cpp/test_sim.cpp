@@ -308,6 +308,20 @@ TEST(SimCli, ExecutesAResultFileAndWritesTheOutcome) {
   EXPECT_EQ(o["version"], 1);
   EXPECT_TRUE(o["success"].get<bool>()) << o.dump();
   EXPECT_NE(run.out.find("success"), std::string::npos) << run.out;
+  EXPECT_EQ(o["steps"].get<long>(), std::lround(o["sim_seconds"].get<double>() / SimConfig().time_step));
+
+  // The convergence study's knobs: a coarser step takes fewer steps, and the same grasp still lifts the mug.
+  const test::RunResult coarse = test::runProgram(
+      UNIDIFF_SIM_EXE, {"--scene", dir.path().string(), "--result", (dir / "r.json").string(), "--out",
+                        (dir / "c.json").string(), "--time-step", "0.004", "--solver-iterations", "60", "--quiet"});
+  ASSERT_EQ(coarse.exit_code, 0) << coarse.err;
+  const Json c = readJsonFile(dir / "c.json");
+  EXPECT_EQ(c["steps"].get<long>(), std::lround(c["sim_seconds"].get<double>() / 0.004));
+  EXPECT_TRUE(c["success"].get<bool>()) << c.dump();
+  const test::RunResult bad = test::runProgram(
+      UNIDIFF_SIM_EXE, {"--scene", dir.path().string(), "--result", (dir / "r.json").string(), "--time-step", "0"});
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--time-step"), std::string::npos) << bad.err;
 }
 
 TEST(SimExecution, IsDeterministic) {

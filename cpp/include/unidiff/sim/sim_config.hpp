@@ -41,13 +41,22 @@ struct ConvexDecompositionConfig {
 struct SimConfig {
   // ---- world -----------------------------------------------------------------
   /// Fixed physics step (s); one solver pass per step, no sub-stepping.
-  double time_step = 1.0 / 240.0;
+  /// With solver_iterations, how far the contact solution has converged; a
+  /// grasp that the true rigid-body mechanics holds slipped out of an
+  /// unconverged one. At 1/240 s and 50 iterations (the earlier setting) 8
+  /// Table 1 grasps in force closure on the true mesh (friction 0.5) on
+  /// light knife and pliers handles slipped, all 8: the object turned about
+  /// the pad normal or slid out as it rose. Executing the 35 part-guided
+  /// grasps of one Table 1 run again (same plans, 2-core VM), lifted:
+  /// 1/240 s, 50 iterations: 22; 1/240 s, 100: 23; 1/500 s, 100: 31;
+  /// 1/500 s, 200: 32; 1/1000 s, 100: see the README. The baselines' 35
+  /// each moved from 21 and 20 to 24 and 24. A run takes 2.5 times as long.
+  double time_step = 1.0 / 500.0;
   /// Gravity (m/s^2) along -z of the base frame (the world frame).
   double gravity = 9.81;
-  /// Constraint solver iterations per step. Grasp contacts under a 20 N
-  /// squeeze need more than Bullet's default 10: with 10 the test's box mug
-  /// slips out of the pads on the lift, with 50 it is held.
-  int solver_iterations = 50;
+  /// Constraint solver iterations per step (see time_step). Bullet's default
+  /// 10 lets the test's box mug slip out of the pads on the lift.
+  int solver_iterations = 100;
 
   // ---- robot servos ------------------------------------------------------------
   /// Each joint is a Bullet velocity motor that asks for
@@ -87,6 +96,7 @@ struct SimConfig {
   /// of the pads during the lift; 0.02 held it only while the arm links
   /// collided with their grandparents (the solver's contact order changed
   /// with that, and it swung to 5 cm); 0.03 holds it (0.148 m of 0.15 m).
+  /// (Calibrated at 1/240 s and 50 solver iterations.)
   double object_spinning_friction = 0.05;
 
   // ---- execution phases (s of simulated time) ------------------------------------------
