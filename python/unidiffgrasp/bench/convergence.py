@@ -68,12 +68,13 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     methods = sorted({m for m, _, _ in trials})
     totals = Counter(m for m, _, _ in trials)
-    print(f"{'step':>8} {'iterations':>10}" + "".join(f"{m:>14}" for m in methods) + "   (lifted, of the trials)")
+    w = max(len(m) for m in methods) + 3
+    print(f"{'step':>8} {'iterations':>10}" + "".join(f"{m:>{w}}" for m in methods) + "   (lifted, of the trials)")
     with ThreadPoolExecutor(args.jobs) as pool:
         for label, step, iterations in settings:
             runs = [(m, pool.submit(lifted, d, f, step, iterations)) for m, d, f in trials if f is not None]
             ok = Counter(m for m, fut in runs if fut.result())
-            print(f"{label:>8} {iterations:>10}" + "".join(f"{f'{ok[m]}/{totals[m]}':>14}" for m in methods), flush=True)
+            print(f"{label:>8} {iterations:>10}" + "".join(f"{f'{ok[m]}/{totals[m]}':>{w}}" for m in methods), flush=True)
     return 0
 
 

@@ -73,11 +73,13 @@ struct SelectionConfig {
   double max_hidden_depth = 0.015;
   /// m^2; among candidates of as many risks, those whose larger pad patch
   /// (largestPatchArea on the dense object cloud, P before down-sampling) is
-  /// at least this go first (0 = energy alone, the default). Over 7 seed
-  /// sets of the 35 Table 1 scenes, executed grasps whose patch was at least
-  /// 3 cm^2 lifted 0.80 of the time, the others 0.43; but preferring them
-  /// within a run moved GSR by +0.01 (4 seed sets, 0.615 -> 0.623): the
-  /// link is mostly the scenes', not the grasps'. Off until that changes.
+  /// at least this go first (0 = energy alone, the default). Chosen grasps
+  /// with a patch of 3 cm^2 or more lift more often (Table 1: 18 of 18,
+  /// against 13 of 17; bench.outcomes), but preferring them within a run
+  /// did not lift more (3e-4 against 0: part-guided GSR 0.83 against 0.86
+  /// on the 35 Table 1 scenes; 0.62 against 0.615 over 4 seed sets with
+  /// the simulator's earlier step): the link is mostly the scenes', not the
+  /// grasps'.
   double min_patch_area = 0.0;
   double hidden_ray_radius = 0.004;  ///< m; a surface point hides what lies within this of its camera ray
   double off_part_gap = 0.004;  ///< m; P points this close to a Pt point count as the part

@@ -44,13 +44,13 @@ struct SimConfig {
   /// With solver_iterations, how far the contact solution has converged; a
   /// grasp that the true rigid-body mechanics holds slipped out of an
   /// unconverged one. At 1/240 s and 50 iterations (the earlier setting) 8
-  /// Table 1 grasps in force closure on the true mesh (friction 0.5) on
-  /// light knife and pliers handles slipped, all 8: the object turned about
-  /// the pad normal or slid out as it rose. Executing the 35 part-guided
-  /// grasps of one Table 1 run again (same plans, 2-core VM), lifted:
-  /// 1/240 s, 50 iterations: 22; 1/240 s, 100: 23; 1/500 s, 100: 31;
-  /// 1/500 s, 200: 32; 1/1000 s, 100: see the README. The baselines' 35
-  /// each moved from 21 and 20 to 24 and 24. A run takes 2.5 times as long.
+  /// part-guided Table 1 grasps (runs with several sampler seeds) on light
+  /// knife and pliers handles, all in force closure on the true mesh
+  /// (friction 0.5), slipped: the object turned about the pad normal or slid
+  /// out as it rose; at 1/500 s and 100 iterations 7 of them lift. The
+  /// README's "Convergence" table (python -m unidiffgrasp.bench.convergence)
+  /// has a whole Table 1 run at several settings. A run takes 2.5 times as
+  /// long as at 1/240 s and 50 iterations.
   double time_step = 1.0 / 500.0;
   /// Gravity (m/s^2) along -z of the base frame (the world frame).
   double gravity = 9.81;
