@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 import tempfile
 from collections import Counter
@@ -23,7 +22,7 @@ from concurrent.futures import ThreadPoolExecutor
 from fractions import Fraction
 from pathlib import Path
 
-from .single_arm import sim_exe
+from .single_arm import simulate
 
 DEFAULT_SETTINGS = "1/240:50,1/240:100,1/500:100,1/500:200,1/1000:100"
 
@@ -39,13 +38,8 @@ def parse_settings(text: str) -> list[tuple[str, float, int]]:
 
 def lifted(scene_dir: Path, result_file: Path, time_step: float, iterations: int) -> bool:
     with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "outcome.json"
-        proc = subprocess.run([str(sim_exe()), "--scene", str(scene_dir), "--result", str(result_file), "--out", str(out),
-                               "--time-step", repr(time_step), "--solver-iterations", str(iterations), "--quiet"],
-                              capture_output=True, text=True)
-        if proc.returncode != 0:
-            raise RuntimeError(f"unidiff_sim failed on {result_file}: {proc.stderr.strip()}")
-        return bool(json.loads(out.read_text())["success"])
+        flags = ("--time-step", repr(time_step), "--solver-iterations", str(iterations))
+        return bool(simulate(scene_dir, result_file, Path(tmp) / "outcome.json", flags)["success"])
 
 
 def main(argv: list[str] | None = None) -> int:

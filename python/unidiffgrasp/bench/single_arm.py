@@ -67,11 +67,12 @@ def sim_exe() -> Path:
     return Path(os.environ.get("UNIDIFF_SIM_EXE", REPO / "build" / "unidiff_sim"))
 
 
-def simulate(scene_dir: Path, res_file: Path) -> dict:
-    """Executes the result on the simulated Baxter (unidiff_sim); its outcome."""
-    out = res_file.with_name(res_file.stem + "_sim.json")
+def simulate(scene_dir: Path, res_file: Path, out: Path | None = None, flags: tuple[str, ...] = ()) -> dict:
+    """Executes the result on the simulated Baxter (unidiff_sim, with `flags`); its outcome, written to `out`
+    (default: beside the result, ``<result>_sim.json``)."""
+    out = out or res_file.with_name(res_file.stem + "_sim.json")
     proc = subprocess.run([str(sim_exe()), "--scene", str(scene_dir), "--result", str(res_file), "--out", str(out),
-                           "--quiet"], capture_output=True, text=True)
+                           "--quiet", *flags], capture_output=True, text=True)
     if proc.returncode != 0:
         raise RuntimeError(f"unidiff_sim failed on {res_file}: {proc.stderr.strip()}")
     return json.loads(out.read_text())
