@@ -25,6 +25,7 @@ import sys
 import tempfile
 import time
 from collections import defaultdict
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
@@ -166,26 +167,49 @@ def benchmark_parser(doc: str, categories: list[str], trials: int, methods: list
     ap.add_argument("--no-sim", action="store_true", help="skip the simulated execution (no GSR)")
     ap.add_argument("--seed-offset", type=int, default=0,
                     help="sampling seed of trial k is k + this (the scenes stay): the spread the sampler alone gives")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                    help="trials run at once (default: the CPU count); the median latency is measured under that "
+                         "load, use 1 for unloaded latencies")
     ap.add_argument("extra", nargs="*", help="further unidiff_grasp flags (after --)")
     return ap
 
 
 def run_benchmark(args: argparse.Namespace) -> dict[str, list[dict]]:
-    """Every trial of every category and method, with a progress line per category on stderr."""
+    """Every trial of every category and method, `args.jobs` trials at a time (a plan uses both cores while
+    it samples, a simulation one), with a progress line per trial on stderr."""
     cats, methods = args.categories.split(","), args.methods.split(",")
-    trials: dict[str, list[dict]] = defaultdict(list)
+    work = [(cat, k) for cat in cats for k in range(args.trials)]
+    done: dict[tuple[str, int], dict] = {}
     with tempfile.TemporaryDirectory() as tmp:
         root = args.keep or Path(tmp)
         root.mkdir(parents=True, exist_ok=True)
         t0 = time.monotonic()
-        for cat in cats:
-            for k in range(args.trials):
-                trials[cat].append(run_trial(cat, k, methods, root, args.extra, args.part_reach, sim=not args.no_sim,
-                                             seed_offset=args.seed_offset))
+
+        def report(cat: str, k: int, result: dict) -> None:
+            done[(cat, k)] = result
             el = time.monotonic() - t0
-            hits = {m: np.mean([t[m]["part_hit"] for t in trials[cat]]) for m in methods}
-            print(f"{cat}: part hit " + ", ".join(f"{m} {v:.2f}" for m, v in hits.items()) + f" ({el:.0f} s)",
+            left = el / len(done) * (len(work) - len(done))
+            hits = " ".join(f"{m} {'hit' if result[m]['part_hit'] else 'miss'}"
+                            + ("" if "lifted" not in result[m] else f"/{'lifted' if result[m]['lifted'] else 'dropped'}")
+                            for m in methods)
+            print(f"[{len(done)}/{len(work)}] {cat}_{k:03d}: {hits} ({el:.0f} s, about {left:.0f} s left)",
                   file=sys.stderr, flush=True)
+
+        def trial_args(cat: str, k: int) -> tuple:
+            return (cat, k, methods, root, args.extra, args.part_reach)
+
+        kwargs = {"sim": not args.no_sim, "seed_offset": args.seed_offset}
+        if args.jobs <= 1:
+            for cat, k in work:
+                report(cat, k, run_trial(*trial_args(cat, k), **kwargs))
+        else:
+            with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+                futures = {pool.submit(run_trial, *trial_args(cat, k), **kwargs): (cat, k) for cat, k in work}
+                for f in as_completed(futures):
+                    report(*futures[f], f.result())
+    trials: dict[str, list[dict]] = defaultdict(list)
+    for cat, k in work:  # in trial order, whatever order they finished in
+        trials[cat].append(done[(cat, k)])
     return trials
 
 

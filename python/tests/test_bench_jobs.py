@@ -1,0 +1,29 @@
+"""Running a benchmark's trials two at a time gives the same trials, in trial order, as one at a time."""
+import json
+
+from test_binary_handoff import grasp_exe
+from unidiffgrasp.bench import single_arm
+
+
+def _run(tmp_path, jobs: int, capsys) -> tuple[dict, str]:
+    out = tmp_path / f"jobs{jobs}.json"
+    assert single_arm.main(["--categories", "mug", "--trials", "2", "--methods", "part-guided", "--no-sim",
+                            "--jobs", str(jobs), "--keep", str(tmp_path / f"keep{jobs}"), "--json", str(out)]) == 0
+    return json.loads(out.read_text()), capsys.readouterr().err
+
+
+def _without_latency(trials: dict) -> dict:
+    return {cat: [{m: {k: v for k, v in r.items() if k != "seconds"} for m, r in t.items()} for t in ts]
+            for cat, ts in trials.items()}
+
+
+def test_two_jobs_give_the_trials_of_one(tmp_path, capsys):
+    grasp_exe()  # fails clearly when the binary is not built
+    one, _ = _run(tmp_path, 1, capsys)
+    two, progress = _run(tmp_path, 2, capsys)
+    assert _without_latency(two["trials"]) == _without_latency(one["trials"])
+    assert [len(ts) for ts in two["trials"].values()] == [2]
+    # A progress line per trial, counting up to both, each with the time left.
+    lines = [ln for ln in progress.splitlines() if ln.startswith("[")]
+    assert [ln.split("]")[0] for ln in lines] == ["[1/2", "[2/2"]
+    assert all("s left)" in ln for ln in lines)
