@@ -9,9 +9,12 @@
    samples, near-surface samples, perturbed positives that lost their
    label) against all positives.
 3. The denoising score-matching loss by noise level, its translational and
-   rotational parts: 1.0 is what a zero score gets.
+   rotational parts: 1.0 is what a zero score gets. Beside it, the loss of
+   the ideal denoiser of the view's positives (the posterior mean of the
+   noise given the perturbed pose, over every positive the pose may have
+   come from): the floor no energy can go below on these grasps.
 
-    python -m energy_export.diagnose --checkpoint CKPT --data DIR [--objects 40]
+    python -m energy_export.diagnose --checkpoint CKPT | --weights FILE --data DIR [--objects 40]
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ import torch
 
 from .data import PERTURBED, load_object, make_example, object_folders
 from .model import SCALE_M, sigma, so3_exp
+from .export import read_weights
 from .train import auc, energies_at_k0, load_checkpoint
 
 KIND_NAMES = {0: "antipodal samples", 1: "near-surface samples", PERTURBED: "perturbed positives"}
@@ -82,11 +86,52 @@ def auc_by_kind(model, examples) -> list[tuple]:
     return [(KIND_NAMES[k], len(np.concatenate(v)), auc(np.concatenate(v), P)) for k, v in neg.items()]
 
 
+def so3_log(R: np.ndarray) -> np.ndarray:
+    """Rotation vectors of rotation matrices R (..., 3, 3), through the quaternion (stable near pi)."""
+    m = R.reshape(-1, 3, 3)
+    tr = np.trace(m, axis1=1, axis2=2)
+    q = np.empty((len(m), 4))  # w, x, y, z
+    diag = np.stack([tr, m[:, 0, 0], m[:, 1, 1], m[:, 2, 2]], 1)
+    big = diag.argmax(1)
+    for case in range(4):  # Shepperd: divide by the largest component
+        i = big == case
+        a = m[i]
+        if case == 0:
+            w = np.sqrt(1 + tr[i]) / 2
+            q[i] = np.stack([w, (a[:, 2, 1] - a[:, 1, 2]) / (4 * w), (a[:, 0, 2] - a[:, 2, 0]) / (4 * w),
+                             (a[:, 1, 0] - a[:, 0, 1]) / (4 * w)], 1)
+        else:
+            j, k, l_ = case - 1, case % 3, (case + 1) % 3
+            v = np.sqrt(1 + a[:, j, j] - a[:, k, k] - a[:, l_, l_]) / 2
+            out = np.empty((len(a), 4))
+            out[:, 0] = (a[:, l_, k] - a[:, k, l_]) / (4 * v)
+            out[:, 1 + j] = v
+            out[:, 1 + k] = (a[:, k, j] + a[:, j, k]) / (4 * v)
+            out[:, 1 + l_] = (a[:, l_, j] + a[:, j, l_]) / (4 * v)
+            q[i] = out
+    q *= np.where(q[:, :1] < 0, -1.0, 1.0)
+    sin_half = np.linalg.norm(q[:, 1:], axis=1)
+    angle = 2 * np.arctan2(sin_half, q[:, 0])
+    scale = np.where(sin_half > 1e-12, angle / np.maximum(sin_half, 1e-12), 2.0)
+    return (q[:, 1:] * scale[:, None]).reshape(R.shape[:-2] + (3,))
+
+
+def ideal_noise(R: np.ndarray, t: np.ndarray, Rp: np.ndarray, tp: np.ndarray, s: float) -> np.ndarray:
+    """Posterior mean of the noise z (n, 6) that made poses (R, t) from one of the positives (Rp, tp)."""
+    zt = (t[:, None, :] - tp[None]) / s
+    zw = so3_log(np.einsum("aij,bkj->abik", R, Rp)) / s  # R = exp(s z_w) Rp
+    z = np.concatenate([zt, zw], -1)
+    logw = -0.5 * (z ** 2).sum(-1)
+    w = np.exp(logw - logw.max(1, keepdims=True))
+    return (w[..., None] * z).sum(1) / w.sum(1, keepdims=True)
+
+
 def dsm_by_level(model, examples, levels=(0.0, 0.1, 0.25, 0.5, 0.75, 1.0), n=64, seed=0) -> list[tuple]:
+    """Rows (k, sigma mm, translation, rotation, ideal translation, ideal rotation) of the DSM loss."""
     rng = np.random.default_rng(seed)
     rows = []
     for k_level in levels:
-        errs = []
+        errs, ideal = [], []
         for ex in examples:
             pos = np.flatnonzero(ex.positive & ex.supported)
             if len(pos) == 0:
@@ -99,34 +144,40 @@ def dsm_by_level(model, examples, levels=(0.0, 0.1, 0.25, 0.5, 0.75, 1.0), n=64,
             t = torch.from_numpy(ex.t[pick]) + s * z[:, :3]
             _, g = model.energy_and_grad(R, t, k, torch.from_numpy(ex.cloud))
             errs.append(((s * g - z) ** 2).detach().numpy())
-        e = np.concatenate(errs)
+            best = ideal_noise(R.numpy().astype(np.float64), t.numpy().astype(np.float64),
+                               ex.R[pos].astype(np.float64), ex.t[pos].astype(np.float64), float(s[0, 0]))
+            ideal.append((best - z.numpy()) ** 2)
+        e, i = np.concatenate(errs), np.concatenate(ideal)
         rows.append((k_level, float(sigma(k_level, model.cfg)) * SCALE_M * 1000, float(e[:, :3].mean()),
-                     float(e[:, 3:].mean())))
+                     float(e[:, 3:].mean()), float(i[:, :3].mean()), float(i[:, 3:].mean())))
     return rows
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--checkpoint", required=True, type=Path, help="checkpoint of `unidiffgrasp train`")
+    which = ap.add_mutually_exclusive_group(required=True)
+    which.add_argument("--checkpoint", type=Path, help="checkpoint of `unidiffgrasp train`")
+    which.add_argument("--weights", type=Path, help="exported weights file (models/energy/energy.bin)")
     ap.add_argument("--data", required=True, type=Path, help="held-out dataset folder")
     ap.add_argument("--objects", type=int, default=40, help="first this many objects (default: %(default)s)")
     args = ap.parse_args(argv)
-    model, _ = load_checkpoint(args.checkpoint)
+    model = load_checkpoint(args.checkpoint)[0] if args.checkpoint else read_weights(args.weights).eval()
     centre_m = model.grasp_centre.numpy() * SCALE_M
     examples = [e for e in (make_example(load_object(f), 0, model.cfg, centre_m, None)
                             for f in object_folders(args.data)[: args.objects]) if e is not None]
     if not examples:
         raise SystemExit(f"{args.data}: no labelled objects with a usable first view")
-    print(f"{args.checkpoint} on {len(examples)} held-out objects (first view)")
+    print(f"{args.checkpoint or args.weights} on {len(examples)} held-out objects (first view)")
     print("\n1. positives as minima: median of min(E(+move), E(-move)) - E(positive), share that rose")
     for name, med, share in local_minima(model, examples):
         print(f"  {name:<24} {med:+8.3f} {share:6.2f}")
     print("\n2. ranking AUC at k = 0 against all positives")
     for name, count, a in auc_by_kind(model, examples):
         print(f"  {name:<24} {count:6d} negatives  AUC {a:.3f}")
-    print("\n3. denoising score-matching loss by noise level (1.0 = a zero score)")
-    for k, s_mm, lt, lr in dsm_by_level(model, examples):
-        print(f"  k {k:.2f} (sigma {s_mm:5.1f} mm)  translation {lt:.3f}  rotation {lr:.3f}")
+    print("\n3. denoising score-matching loss by noise level (1.0 = a zero score; ideal: the floor on these positives)")
+    for k, s_mm, lt, lr, it, ir in dsm_by_level(model, examples):
+        print(f"  k {k:.2f} (sigma {s_mm:5.1f} mm)  translation {lt:.3f}  rotation {lr:.3f}   "
+              f"ideal translation {it:.3f}  rotation {ir:.3f}")
     return 0
 
 

@@ -190,3 +190,24 @@ def test_diagnosis_of_a_trained_energy_reports_minima_rankings_and_dsm_by_level(
     assert "turn about z 5 deg" in out and "perturbed positives" in out and "k 1.00 (sigma 200.0 mm)" in out
     shares = [float(line.split()[-1]) for line in out.splitlines() if line.strip().startswith(("turn", "shift"))]
     assert len(shares) == 15 and all(0.0 <= s <= 1.0 for s in shares)
+
+
+def test_ideal_denoiser_recovers_the_noise_of_one_positive_and_averages_between_two_equally_near():
+    from energy_export.diagnose import ideal_noise, so3_log
+
+    rng = np.random.default_rng(3)
+    w = rng.standard_normal((500, 3))
+    w *= rng.uniform(0, np.pi - 1e-3, (500, 1)) / np.linalg.norm(w, axis=1, keepdims=True)
+    assert np.abs(so3_log(so3_exp(torch.from_numpy(w)).numpy()) - w).max() < 1e-9  # log inverts exp up to pi
+
+    s = 0.05
+    R0, t0 = so3_exp(torch.from_numpy(rng.standard_normal((1, 3)))).numpy(), rng.standard_normal((1, 3))
+    z = rng.standard_normal((64, 6))
+    R = so3_exp(torch.from_numpy(s * z[:, 3:])).numpy() @ R0
+    t = t0 + s * z[:, :3]
+    assert np.abs(ideal_noise(R, t, R0, t0, s) - z).max() < 1e-9  # one positive: the noise is known exactly
+    # A second positive 1 m away changes nothing; one shifted 2 s along x, with the pose midway, halves the answer.
+    far = ideal_noise(R, t, np.concatenate([R0, R0]), np.concatenate([t0, t0 + [[10.0, 0, 0]]]), s)
+    assert np.abs(far - z).max() < 1e-9
+    mid = ideal_noise(R0, t0 + [[s, 0, 0]], np.concatenate([R0, R0]), np.concatenate([t0, t0 + [[2 * s, 0, 0]]]), s)
+    assert np.abs(mid).max() < 1e-9  # +1 from the first, -1 from the second, equally likely
