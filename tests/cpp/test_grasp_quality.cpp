@@ -140,9 +140,10 @@ TEST(SelectionOrder, RisksFirstThenAPadPatchThenEnergy) {
       candidate(-7.0, near, deep, wide),     // 4: both risks
       candidate(-3.0, far, shallow, std::numeric_limits<double>::infinity()),  // 5: patch not measured (baselines)
   };
-  EXPECT_EQ(selectionOrder(cs, cfg), (std::vector<std::size_t>{1, 3, 2, 5, 0, 4}));  // the default: energy alone
-  cfg.min_patch_area = 3e-4;
+  cfg.min_patch_area = 3e-4;  // the default
   EXPECT_EQ(selectionOrder(cs, cfg), (std::vector<std::size_t>{3, 2, 5, 1, 0, 4}));
+  cfg.min_patch_area = 0;  // energy alone within the risks
+  EXPECT_EQ(selectionOrder(cs, cfg), (std::vector<std::size_t>{1, 3, 2, 5, 0, 4}));
 }
 
 namespace {
@@ -308,6 +309,9 @@ TEST(OffPartPoints, TheObjectBeyondTheGapFromThePartAndTheDistanceToIt) {
   const std::vector<Eigen::Vector3d> rest = offPartPoints(P, Pt, 0.004);
   ASSERT_EQ(rest.size(), 14u);  // x = 0.035 .. 0.1: 0.035 is 5 mm from the part's last point
   EXPECT_NEAR(rest.front().x(), 0.035, 1e-12);
+  const std::vector<Eigen::Vector3d> on = onPartPoints(P, Pt, 0.004);  // the complement, in P's order
+  ASSERT_EQ(on.size(), 7u);
+  EXPECT_NEAR(on.back().x(), 0.03, 1e-12);
   EXPECT_NEAR(nearestDistance(rest, Eigen::Vector3d(0.01, 0.0, 0.0)), 0.025, 1e-12);
   EXPECT_TRUE(std::isinf(nearestDistance({}, Eigen::Vector3d::Zero())));
 }

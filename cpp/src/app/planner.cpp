@@ -259,8 +259,11 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   timer.mark("scene_collider");
   const int centred = place(s, P, scene, object, norm, camera, cfg);
   if (cfg.method == GraspMethod::PartGuided) {  // the risks selectSingleArm orders by
-    const std::vector<Eigen::Vector3d> rest = offPartPoints(object, finitePoints(g.parts.front()), cfg.selection.off_part_gap);
-    const std::vector<Eigen::Vector3d> dense = finitePoints(g.object_dense);
+    const std::vector<Eigen::Vector3d> part = finitePoints(g.parts.front());
+    const std::vector<Eigen::Vector3d> rest = offPartPoints(object, part, cfg.selection.off_part_gap);
+    const std::vector<Eigen::Vector3d> dense =
+        cfg.selection.patch_on_part ? onPartPoints(finitePoints(g.object_dense), part, cfg.selection.off_part_gap)
+                                    : finitePoints(g.object_dense);
     for (Candidate& c : s.candidates) {
       c.off_part = nearestDistance(rest, c.T_base_grasp * gripper().graspCentre());
       c.pads_hidden = padsHiddenDepth(gripper(), object, camera.T_base_camera.translation(), c.T_base_grasp,

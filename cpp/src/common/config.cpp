@@ -91,7 +91,9 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
        "m; so do grasps whose open pads lie more than this behind the object's visible surface "
        "(as deep as the shadow: beyond it the scene check has nothing to test against)");
   adds("min-patch-area", cfg.selection.min_patch_area,
-       "m^2; among grasps of as many risks, those whose larger pad patch on the object is this large go first (0 = off)");
+       "m^2; single arm: among grasps of as many risks, those whose larger pad patch on the object is this large go first (0 = off)");
+  adds("patch-on-part", cfg.selection.patch_on_part,
+       "measure that patch on the part's points only, not on the rest of the object (0/1)");
   adds("min-squeeze", cfg.selection.min_squeeze, "m; what lies between the pads must be this much wider than their closed gap");
   adds("ik-restarts", cfg.selection.ik.max_restarts, "random IK restarts per solve (of the grasp; the pre-grasp starts from it)");
   adds("max-approach-joint-move", cfg.selection.max_approach_joint_move,

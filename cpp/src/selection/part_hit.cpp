@@ -14,12 +14,24 @@ bool landsOnPart(const Eigen::Vector3f& centre, const Eigen::Matrix3Xf& P, const
   return to_part <= cfg.reach && to_part <= to_object + cfg.slack;
 }
 
-std::vector<Eigen::Vector3d> offPartPoints(const std::vector<Eigen::Vector3d>& P, const std::vector<Eigen::Vector3d>& Pt,
-                                           double gap) {
+namespace {
+std::vector<Eigen::Vector3d> byPart(const std::vector<Eigen::Vector3d>& P, const std::vector<Eigen::Vector3d>& Pt,
+                                    double gap, bool on) {
   std::vector<Eigen::Vector3d> out;
   for (const Eigen::Vector3d& p : P)
-    if (nearestDistance(Pt, p) > gap) out.push_back(p);
+    if ((nearestDistance(Pt, p) <= gap) == on) out.push_back(p);
   return out;
+}
+}  // namespace
+
+std::vector<Eigen::Vector3d> offPartPoints(const std::vector<Eigen::Vector3d>& P, const std::vector<Eigen::Vector3d>& Pt,
+                                           double gap) {
+  return byPart(P, Pt, gap, false);
+}
+
+std::vector<Eigen::Vector3d> onPartPoints(const std::vector<Eigen::Vector3d>& P, const std::vector<Eigen::Vector3d>& Pt,
+                                          double gap) {
+  return byPart(P, Pt, gap, true);
 }
 
 double nearestDistance(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& x) {

@@ -21,6 +21,11 @@ bool landsOnPart(const Eigen::Vector3f& centre, const Eigen::Matrix3Xf& P, const
 std::vector<Eigen::Vector3d> offPartPoints(const std::vector<Eigen::Vector3d>& P, const std::vector<Eigen::Vector3d>& Pt,
                                            double gap);
 
+/// The points of `P` within `gap` of a point of `Pt`: the part as P sees it
+/// (offPartPoints' complement).
+std::vector<Eigen::Vector3d> onPartPoints(const std::vector<Eigen::Vector3d>& P, const std::vector<Eigen::Vector3d>& Pt,
+                                          double gap);
+
 /// Distance from `x` to the nearest of `points`; infinity when there are none.
 double nearestDistance(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& x);
 

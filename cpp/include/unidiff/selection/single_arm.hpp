@@ -73,14 +73,21 @@ struct SelectionConfig {
   double max_hidden_depth = 0.015;
   /// m^2; among candidates of as many risks, those whose larger pad patch
   /// (largestPatchArea on the dense object cloud, P before down-sampling) is
-  /// at least this go first (0 = energy alone, the default). Chosen grasps
-  /// with a patch of 3 cm^2 or more lift more often (Table 1: 18 of 18,
-  /// against 13 of 17; bench.outcomes), but preferring them within a run
-  /// did not lift more (3e-4 against 0: part-guided GSR 0.83 against 0.86
-  /// on the 35 Table 1 scenes; 0.62 against 0.615 over 4 seed sets with
-  /// the simulator's earlier step): the link is mostly the scenes', not the
-  /// grasps'.
-  double min_patch_area = 0.0;
+  /// at least this go first (0 = energy alone). Chosen grasps with a patch of
+  /// 3 cm^2 or more lift more often (Table 1, 210 scenes: 84 of 91, against
+  /// 81 of 119 below it), and preferring them lifts more: over the same 210
+  /// scenes and seeds, part-guided GSR 0.82 with 3e-4 and patch_on_part,
+  /// against 0.78 with 0 (11 trials won, 1 lost; exact McNemar p = 0.006;
+  /// python -m unidiffgrasp.bench.paired). Single-arm only: ordering each
+  /// arm's candidates and then the pairs by it left Table 2 where it was
+  /// (GSR 0.51 against 0.52 over 120 scenes, 17 won, 18 lost).
+  double min_patch_area = 3e-4;
+  /// Measure that patch on the part only (the dense points of P within
+  /// off_part_gap of Pt): a pad pressing on a mug's body beside the handle
+  /// does not count. Measured on all of P, the order won 12 trials and lost
+  /// 5 of the same 210 (GSR 0.81), 4 of the losses mugs whose larger patch
+  /// lay on the body and 2 of those off the handle.
+  bool patch_on_part = true;
   double hidden_ray_radius = 0.004;  ///< m; a surface point hides what lies within this of its camera ray
   double off_part_gap = 0.004;  ///< m; P points this close to a Pt point count as the part
   ApproachConfig approach;      ///< the via pose and the sampling of the arm's path
