@@ -87,33 +87,12 @@ def auc_by_kind(model, examples) -> list[tuple]:
 
 
 def so3_log(R: np.ndarray) -> np.ndarray:
-    """Rotation vectors of rotation matrices R (..., 3, 3), through the quaternion (stable near pi)."""
-    m = R.reshape(-1, 3, 3)
-    tr = np.trace(m, axis1=1, axis2=2)
-    q = np.empty((len(m), 4))  # w, x, y, z
-    diag = np.stack([tr, m[:, 0, 0], m[:, 1, 1], m[:, 2, 2]], 1)
-    big = diag.argmax(1)
-    for case in range(4):  # Shepperd: divide by the largest component
-        i = big == case
-        a = m[i]
-        if case == 0:
-            w = np.sqrt(1 + tr[i]) / 2
-            q[i] = np.stack([w, (a[:, 2, 1] - a[:, 1, 2]) / (4 * w), (a[:, 0, 2] - a[:, 2, 0]) / (4 * w),
-                             (a[:, 1, 0] - a[:, 0, 1]) / (4 * w)], 1)
-        else:
-            j, k, l_ = case - 1, case % 3, (case + 1) % 3
-            v = np.sqrt(1 + a[:, j, j] - a[:, k, k] - a[:, l_, l_]) / 2
-            out = np.empty((len(a), 4))
-            out[:, 0] = (a[:, l_, k] - a[:, k, l_]) / (4 * v)
-            out[:, 1 + j] = v
-            out[:, 1 + k] = (a[:, k, j] + a[:, j, k]) / (4 * v)
-            out[:, 1 + l_] = (a[:, l_, j] + a[:, j, l_]) / (4 * v)
-            q[i] = out
-    q *= np.where(q[:, :1] < 0, -1.0, 1.0)
-    sin_half = np.linalg.norm(q[:, 1:], axis=1)
-    angle = 2 * np.arctan2(sin_half, q[:, 0])
-    scale = np.where(sin_half > 1e-12, angle / np.maximum(sin_half, 1e-12), 2.0)
-    return (q[:, 1:] * scale[:, None]).reshape(R.shape[:-2] + (3,))
+    """Rotation vectors of rotation matrices R (..., 3, 3) with angles below pi."""
+    cos = np.clip((np.trace(R, axis1=-2, axis2=-1) - 1) / 2, -1.0, 1.0)
+    angle = np.arccos(cos)
+    vee = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], -1)
+    scale = np.where(angle > 1e-8, angle / (2 * np.sin(np.maximum(angle, 1e-8))), 0.5)  # angle / (2 sin angle) -> 1/2
+    return vee * scale[..., None]
 
 
 def ideal_noise(R: np.ndarray, t: np.ndarray, Rp: np.ndarray, tp: np.ndarray, s: float) -> np.ndarray:
