@@ -26,8 +26,8 @@ import numpy as np
 import torch
 
 from .data import PERTURBED, load_object, make_example, object_folders
-from .model import SCALE_M, sigma, so3_exp
 from .export import read_weights
+from .model import SCALE_M, sigma, so3_exp
 from .train import auc, energies_at_k0, load_checkpoint
 
 KIND_NAMES = {0: "antipodal samples", 1: "near-surface samples", PERTURBED: "perturbed positives"}
