@@ -14,7 +14,7 @@
    noise given the perturbed pose, over every positive the pose may have
    come from): the floor no energy can go below on these grasps.
 
-    python -m energy_export.diagnose --checkpoint CKPT | --weights FILE --data DIR [--objects 40]
+    python -m energy_export.diagnose --checkpoint CKPT | --weights FILE --data DIR [--objects 40] [--dsm-only]
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ import torch
 from .data import PERTURBED, load_object, make_example, object_folders
 from .export import read_weights
 from .model import SCALE_M, sigma, so3_exp
-from .train import auc, energies_at_k0, load_checkpoint
+from .train import auc, dsm_errors, energies_at_k0, load_checkpoint
 
 KIND_NAMES = {0: "antipodal samples", 1: "near-surface samples", PERTURBED: "perturbed positives"}
 
@@ -95,10 +95,13 @@ def so3_log(R: np.ndarray) -> np.ndarray:
     return vee * scale[..., None]
 
 
-def ideal_noise(R: np.ndarray, t: np.ndarray, Rp: np.ndarray, tp: np.ndarray, s: float) -> np.ndarray:
-    """Posterior mean of the noise z (n, 6) that made poses (R, t) from one of the positives (Rp, tp)."""
+def ideal_noise(R: np.ndarray, t: np.ndarray, Rp: np.ndarray, tp: np.ndarray, s: float,
+                s_w: float | None = None) -> np.ndarray:
+    """Posterior mean of the noise z (n, 6) that made poses (R, t) from one of the positives (Rp, tp) with
+    translation noise s and rotation noise s_w (default s)."""
+    s_w = s if s_w is None else s_w
     zt = (t[:, None, :] - tp[None]) / s
-    zw = so3_log(np.einsum("aij,bkj->abik", R, Rp)) / s  # R = exp(s z_w) Rp
+    zw = so3_log(np.einsum("aij,bkj->abik", R, Rp)) / s_w  # R = exp(s_w z_w) Rp
     z = np.concatenate([zt, zw], -1)
     logw = -0.5 * (z ** 2).sum(-1)
     w = np.exp(logw - logw.max(1, keepdims=True))
@@ -106,29 +109,28 @@ def ideal_noise(R: np.ndarray, t: np.ndarray, Rp: np.ndarray, tp: np.ndarray, s:
 
 
 def dsm_by_level(model, examples, levels=(0.0, 0.1, 0.25, 0.5, 0.75, 1.0), n=64, seed=0) -> list[tuple]:
-    """Rows (k, sigma mm, translation, rotation, ideal translation, ideal rotation) of the DSM loss."""
+    """Rows (k, sigma mm, rotation sigma deg, translation, rotation, ideal translation, ideal rotation) of the DSM
+    loss."""
     rng = np.random.default_rng(seed)
     rows = []
     for k_level in levels:
+        s_level = float(sigma(k_level, model.cfg))
         errs, ideal = [], []
         for ex in examples:
             pos = np.flatnonzero(ex.positive & ex.supported)
             if len(pos) == 0:
                 continue
             pick = rng.choice(pos, n)
-            k = torch.full((n,), float(k_level))
-            s = sigma(k, model.cfg)[:, None]
-            z = torch.from_numpy(rng.standard_normal((n, 6)).astype(np.float32))
-            R = so3_exp(s * z[:, 3:]) @ torch.from_numpy(ex.R[pick])
-            t = torch.from_numpy(ex.t[pick]) + s * z[:, :3]
-            _, g = model.energy_and_grad(R, t, k, torch.from_numpy(ex.cloud))
-            errs.append(((s * g - z) ** 2).detach().numpy())
+            err, R, t, z = dsm_errors(model, ex.R[pick], ex.t[pick], torch.full((n,), float(k_level)), ex.cloud, rng,
+                                      create_graph=False)
+            errs.append(err.detach().numpy())
             best = ideal_noise(R.numpy().astype(np.float64), t.numpy().astype(np.float64),
-                               ex.R[pos].astype(np.float64), ex.t[pos].astype(np.float64), float(s[0, 0]))
+                               ex.R[pos].astype(np.float64), ex.t[pos].astype(np.float64), s_level,
+                               model.cfg.rotation_scale * s_level)
             ideal.append((best - z.numpy()) ** 2)
         e, i = np.concatenate(errs), np.concatenate(ideal)
-        rows.append((k_level, float(sigma(k_level, model.cfg)) * SCALE_M * 1000, float(e[:, :3].mean()),
-                     float(e[:, 3:].mean()), float(i[:, :3].mean()), float(i[:, 3:].mean())))
+        rows.append((k_level, s_level * SCALE_M * 1000, float(np.degrees(model.cfg.rotation_scale * s_level)),
+                     float(e[:, :3].mean()), float(e[:, 3:].mean()), float(i[:, :3].mean()), float(i[:, 3:].mean())))
     return rows
 
 
@@ -139,6 +141,7 @@ def main(argv: list[str] | None = None) -> int:
     which.add_argument("--weights", type=Path, help="exported weights file (models/energy/energy.bin)")
     ap.add_argument("--data", required=True, type=Path, help="held-out dataset folder")
     ap.add_argument("--objects", type=int, default=40, help="first this many objects (default: %(default)s)")
+    ap.add_argument("--dsm-only", action="store_true", help="only the score-matching loss by level (part 3)")
     args = ap.parse_args(argv)
     model = load_checkpoint(args.checkpoint)[0] if args.checkpoint else read_weights(args.weights).eval()
     centre_m = model.grasp_centre.numpy() * SCALE_M
@@ -147,15 +150,16 @@ def main(argv: list[str] | None = None) -> int:
     if not examples:
         raise SystemExit(f"{args.data}: no labelled objects with a usable first view")
     print(f"{args.checkpoint or args.weights} on {len(examples)} held-out objects (first view)")
-    print("\n1. positives as minima: median of min(E(+move), E(-move)) - E(positive), share that rose")
-    for name, med, share in local_minima(model, examples):
-        print(f"  {name:<24} {med:+8.3f} {share:6.2f}")
-    print("\n2. ranking AUC at k = 0 against all positives")
-    for name, count, a in auc_by_kind(model, examples):
-        print(f"  {name:<24} {count:6d} negatives  AUC {a:.3f}")
+    if not args.dsm_only:
+        print("\n1. positives as minima: median of min(E(+move), E(-move)) - E(positive), share that rose")
+        for name, med, share in local_minima(model, examples):
+            print(f"  {name:<24} {med:+8.3f} {share:6.2f}")
+        print("\n2. ranking AUC at k = 0 against all positives")
+        for name, count, a in auc_by_kind(model, examples):
+            print(f"  {name:<24} {count:6d} negatives  AUC {a:.3f}")
     print("\n3. denoising score-matching loss by noise level (1.0 = a zero score; ideal: the floor on these positives)")
-    for k, s_mm, lt, lr, it, ir in dsm_by_level(model, examples):
-        print(f"  k {k:.2f} (sigma {s_mm:5.1f} mm)  translation {lt:.3f}  rotation {lr:.3f}   "
+    for k, s_mm, s_deg, lt, lr, it, ir in dsm_by_level(model, examples):
+        print(f"  k {k:.2f} (sigma {s_mm:5.1f} mm, {s_deg:5.1f} deg)  translation {lt:.3f}  rotation {lr:.3f}   "
               f"ideal translation {it:.3f}  rotation {ir:.3f}")
     return 0
 

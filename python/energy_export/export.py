@@ -29,7 +29,7 @@ import numpy as np
 import torch
 
 from .data import prepare_cloud
-from .model import SCALE_M, GraspEnergy, ModelConfig, so3_exp, voxel_downsample
+from .model import SCALE_M, GraspEnergy, so3_exp, stored_config, voxel_downsample
 
 MAGIC = b"UDGENRG1"
 FORMAT_VERSION = 1
@@ -65,7 +65,8 @@ def write_weights(model: GraspEnergy, path: Path, provenance: dict | None = None
         "model": {"radius": cfg.radius, "neighbours": cfg.neighbours, "point_hidden": cfg.point_hidden,
                   "point_features": cfg.point_features, "head_hidden": list(cfg.head_hidden),
                   "time_frequencies": cfg.time_frequencies, "far_radius": cfg.far_radius,
-                  "sigma_min": cfg.sigma_min, "sigma_max": cfg.sigma_max, "voxel": cfg.voxel,
+                  "sigma_min": cfg.sigma_min, "sigma_max": cfg.sigma_max, "rotation_scale": cfg.rotation_scale,
+                  "voxel": cfg.voxel,
                   "max_points": cfg.max_points, "queries": model.n_queries},
         "layers": layers, "tensors": entries, "data_floats": offset, "crc32": zlib.crc32(data),
         "provenance": provenance or {},
@@ -90,8 +91,7 @@ def read_weights(path: Path) -> GraspEnergy:
     if len(data) != 4 * header["data_floats"] or zlib.crc32(data) != header["crc32"]:
         raise ValueError(f"{path}: weights truncated or corrupt")
     m = header["model"]
-    cfg = ModelConfig(**{k: v for k, v in m.items() if k != "queries"})
-    model = GraspEnergy(cfg)
+    model = GraspEnergy(stored_config(m))
     if model.gripper["name"] != header["gripper"]:
         raise ValueError(f"{path}: trained for gripper {header['gripper']}, not {model.gripper['name']}")
     arrays = np.frombuffer(data, "<f4")

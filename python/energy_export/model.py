@@ -65,16 +65,38 @@ class ModelConfig:
     head_hidden: list[int] = field(default_factory=lambda: [256, 128])
     time_frequencies: int = 4  # sin/cos of pi 2^m k, m < time_frequencies
     far_radius: float = 0.3  # r0 of the far-field term (30 mm)
-    sigma_min: float = 0.02  # k = 0: 2 mm and 1.1 degrees
-    sigma_max: float = 2.0  # k = 1: 20 cm and 115 degrees
+    sigma_min: float = 0.02  # k = 0: 2 mm (and 1.1 degrees times rotation_scale)
+    sigma_max: float = 2.0  # k = 1: 20 cm (and 115 degrees times rotation_scale)
+    # Rotation noise = rotation_scale * sigma(k) radians. A pad 2 cm from the grasp origin moves 0.4 mm when the
+    # gripper turns by 1.1 degrees, too little for a 6 mm voxel cloud to show: with 1 the rotational score is
+    # not learned (README, "The grasp energy"); 3 with radius 0.4 was tried and is not shipped.
+    rotation_scale: float = 1.0
     voxel: float = 0.06  # clouds are voxel down-sampled to this (6 mm) before the energy reads them
     max_points: int = 1536  # and capped at this many points
+
+
+def stored_config(fields: dict) -> ModelConfig:
+    """The configuration a checkpoint or weights file stores; files written before the rotation noise had its own
+    scale (rotation_scale) were trained with rotation noise equal to the translation noise."""
+    return ModelConfig(**{"rotation_scale": 1.0, **{k: v for k, v in fields.items() if k != "queries"}})
 
 
 def sigma(k: torch.Tensor | float, cfg: ModelConfig) -> torch.Tensor:
     """Noise level of k in [0, 1]: geometric from sigma_min (k = 0) to sigma_max (k = 1)."""
     k = torch.as_tensor(k, dtype=torch.float32)
     return cfg.sigma_min * (cfg.sigma_max / cfg.sigma_min) ** k
+
+
+def perturb(R0: torch.Tensor, t0: torch.Tensor, k: torch.Tensor, z: torch.Tensor, cfg: ModelConfig):
+    """Poses t = t0 + sigma z_t, R = exp(rotation_scale sigma z_w) R0 for unit noise z (B, 6); also sigma (B, 1)."""
+    s = sigma(k, cfg)[:, None]
+    return so3_exp(cfg.rotation_scale * s * z[:, 3:]) @ R0, t0 + s * z[:, :3], s
+
+
+def noise_estimate(g: torch.Tensor, s: torch.Tensor, cfg: ModelConfig) -> torch.Tensor:
+    """The noise z (B, 6) a pose gradient g = dE/dphi stands for: [sigma g_t, rotation_scale sigma g_w]; the
+    score-matching target is z itself, and a zero score gives |z|^2."""
+    return torch.cat([s * g[:, :3], cfg.rotation_scale * s * g[:, 3:]], dim=1)
 
 
 def gripper_query_points(gripper: dict) -> tuple[np.ndarray, np.ndarray]:

@@ -1,10 +1,11 @@
 """Train the grasp energy: denoising score matching on SE(3) plus a ranking term.
 
 Denoising score matching: a positive grasp H0 of an example is perturbed,
-t = t0 + sigma(k) z_t, R = exp(sigma(k) z_w) R0, with k uniform in [0, 1]
-(coarse: object size, any rotation; fine: 2 mm, about a degree), and the
-energy's pose gradient at the perturbed pose is trained towards the score
-of that perturbation: loss |sigma dE/dphi - z|^2.
+t = t0 + sigma(k) z_t, R = exp(l sigma(k) z_w) R0, with k in [0, 1]
+(coarse: object size, any rotation; fine: 2 mm and 1.1 l degrees) and l the
+model's rotation_scale, and the energy's pose gradient at the perturbed
+pose is trained towards the score of that perturbation: loss
+|sigma dE/dt - z_t|^2 + |l sigma dE/dw - z_w|^2.
 
 Ranking: at k = 0 the energy of labelled positives should lie below that
 of labelled negatives (collisions, slips, pads off the object) seen by the
@@ -40,7 +41,7 @@ import numpy as np
 import torch
 
 from .data import MINED, PERTURBED, Example, LabelledObject, load_object, make_example, object_folders
-from .model import SCALE_M, GraspEnergy, ModelConfig, sigma, so3_exp
+from .model import SCALE_M, GraspEnergy, ModelConfig, noise_estimate, perturb, stored_config
 
 
 @dataclass
@@ -59,6 +60,7 @@ class TrainConfig:
     val_every: int = 250
     val_objects: int = 40
     seed: int = 0
+    threads: int = 0  # torch threads (0: all cores)
     model: ModelConfig = field(default_factory=ModelConfig)
 
 
@@ -84,18 +86,23 @@ def auc(neg_scores: np.ndarray, pos_scores: np.ndarray) -> float:
     return float((r_neg - n_n * (n_n + 1) / 2) / (n_n * n_p))
 
 
+def dsm_errors(model: GraspEnergy, R0: np.ndarray, t0: np.ndarray, k: torch.Tensor, cloud: np.ndarray,
+               rng: np.random.Generator, create_graph: bool = True):
+    """Squared errors (n, 6) of the energy's noise estimate at poses (R0, t0) perturbed at levels k; also the
+    perturbed poses and noise (R, t, z)."""
+    z = torch.from_numpy(rng.standard_normal((len(R0), 6)).astype(np.float32))
+    R, t, s = perturb(torch.from_numpy(R0), torch.from_numpy(t0), k, z, model.cfg)
+    _, g = model.energy_and_grad(R, t, k, torch.from_numpy(cloud), create_graph=create_graph)
+    return (noise_estimate(g, s, model.cfg) - z) ** 2, R, t, z
+
+
 def dsm_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator) -> torch.Tensor | None:
     pos = np.flatnonzero(ex.positive & ex.supported)
     if len(pos) == 0:
         return None
     pick = rng.choice(pos, n)
     k = torch.from_numpy((rng.random(n) ** 1.5).astype(np.float32))  # more of the fine levels
-    s = sigma(k, model.cfg)[:, None]
-    z = torch.from_numpy(rng.standard_normal((n, 6)).astype(np.float32))
-    R = so3_exp(s * z[:, 3:]) @ torch.from_numpy(ex.R[pick])
-    t = torch.from_numpy(ex.t[pick]) + s * z[:, :3]
-    _, g = model.energy_and_grad(R, t, k, torch.from_numpy(ex.cloud), create_graph=True)
-    return ((s * g - z) ** 2).mean()
+    return dsm_errors(model, ex.R[pick], ex.t[pick], k, ex.cloud, rng)[0].mean()
 
 
 def rank_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator,
@@ -169,7 +176,7 @@ def train(data: list[Path], out: Path, cfg: TrainConfig, val_data: Path | None =
     log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
     torch.manual_seed(cfg.seed)
     rng = np.random.default_rng(cfg.seed)
-    torch.set_num_threads(os.cpu_count() or 1)
+    torch.set_num_threads(cfg.threads or os.cpu_count() or 1)
     folders = [f for d in data for f in object_folders(d)]
     if val_data is not None:
         val_folders = object_folders(val_data)[: cfg.val_objects]
@@ -264,7 +271,7 @@ def save_checkpoint(path: Path, model: GraspEnergy, cfg: TrainConfig, history: l
 
 def load_checkpoint(path: Path) -> tuple[GraspEnergy, dict]:
     ck = torch.load(path, map_location="cpu", weights_only=False)
-    model = GraspEnergy(ModelConfig(**ck["model_config"]), ck["gripper"])
+    model = GraspEnergy(stored_config(ck["model_config"]), ck["gripper"])
     model.load_state_dict(ck["model"])
     model.eval()
     return model, ck
@@ -282,13 +289,43 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--init", type=Path, default=None, help="start from this checkpoint's weights")
     ap.add_argument("--perturbed-share", type=float, default=None,
                     help="share of ranking negatives drawn from perturbed positives that lost their label")
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", dest="overrides",
+                    help="override a field of the preset's TrainConfig or ModelConfig (model.radius=0.4, "
+                         "rank_weight=0); repeatable")
+    ap.add_argument("--threads", type=int, default=None, help="torch threads (default: all cores)")
+
+
+def override(cfg: TrainConfig, assignments: list[str]) -> TrainConfig:
+    """`cfg` with FIELD=VALUE (or model.FIELD=VALUE) assignments applied, each value parsed as JSON (a bare
+    word as a string) and checked against the type of the field's current value."""
+    train_fields, model_fields = {}, {}
+    for a in assignments:
+        key, sep, text = a.partition("=")
+        if not sep:
+            raise ValueError(f"--set {a}: expected FIELD=VALUE")
+        target, name = (model_fields, key[6:]) if key.startswith("model.") else (train_fields, key)
+        current = getattr(cfg.model if target is model_fields else cfg, name, None)
+        if current is None or name == "model":
+            raise ValueError(f"--set {a}: no such field {key!r}")
+        try:
+            value = json.loads(text)
+        except json.JSONDecodeError:
+            value = text
+        if isinstance(current, float) and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        if type(value) is not type(current):
+            raise ValueError(f"--set {a}: {key} is of type {type(current).__name__}, not {text!r}")
+        target[name] = value
+    return replace(cfg, **train_fields, model=replace(cfg.model, **model_fields))
 
 
 def run(args: argparse.Namespace) -> int:
     cfg = PRESETS[args.preset]
     cfg = replace(cfg, **{k: v for k, v in (("steps", args.steps), ("minutes", args.minutes), ("seed", args.seed),
-                                            ("lr", args.lr), ("perturbed_share", args.perturbed_share))
+                                            ("lr", args.lr), ("perturbed_share", args.perturbed_share),
+                                            ("threads", args.threads))
                             if v is not None})
+    cfg = override(cfg, args.overrides)
     result = train(args.data, args.out, cfg, args.val_data, init=args.init)
     last = result["history"][-1] if result["history"] else {}
     print(json.dumps({"checkpoint": str(args.out), "steps": result["steps"], "minutes": result["seconds"] / 60,

@@ -11,8 +11,8 @@ import torch
 
 from energy_export.data import prepare_cloud
 from energy_export.export import parity_fixture, read_weights, write_weights
-from energy_export.model import GraspEnergy, ModelConfig, so3_exp, voxel_downsample
-from energy_export.train import PRESETS, auc, load_checkpoint, train
+from energy_export.model import GraspEnergy, ModelConfig, perturb, so3_exp, voxel_downsample
+from energy_export.train import PRESETS, auc, load_checkpoint, override, train
 from unidiffgrasp.world.dataset import generate
 
 from test_grasp_labels import label_exe
@@ -108,6 +108,7 @@ def test_export_round_trip_and_corrupt_files_are_refused(tiny_run):
     header = write_weights(model, root / "tiny.bin", {"steps": 60})
     assert header["gripper"] == model.gripper["name"] and header["tensors"][0]["name"] == "query_points"
     back = read_weights(root / "tiny.bin")
+    assert back.cfg == model.cfg and header["model"]["rotation_scale"] == model.cfg.rotation_scale
     a, b = parity_fixture(model), parity_fixture(back)
     assert a["energy"] == b["energy"] and a["gradient"] == b["gradient"]
     raw = (root / "tiny.bin").read_bytes()
@@ -117,6 +118,16 @@ def test_export_round_trip_and_corrupt_files_are_refused(tiny_run):
     n = struct.unpack("<I", raw[8:12])[0]
     head = json.loads(raw[12:12 + n])
     assert head["data_floats"] * 4 == len(raw) - 12 - n
+    # The rotation noise's scale travels in the header; a file from before it had one means 1.
+    three = GraspEnergy(replace(model.cfg, rotation_scale=3.0), model.gripper)
+    head3 = write_weights(three, root / "three.bin", {})
+    assert read_weights(root / "three.bin").cfg.rotation_scale == 3.0
+    raw3 = (root / "three.bin").read_bytes()
+    del head3["model"]["rotation_scale"]
+    text = json.dumps(head3).encode()
+    n3 = struct.unpack("<I", raw3[8:12])[0]
+    (root / "old.bin").write_bytes(raw3[:8] + struct.pack("<I", len(text)) + text + raw3[12 + n3:])
+    assert read_weights(root / "old.bin").cfg.rotation_scale == 1.0
 
 
 def test_mined_samples_are_labelled_on_the_mesh_appended_to_the_object_and_trained_on(tiny_run, tmp_path):
@@ -187,9 +198,49 @@ def test_diagnosis_of_a_trained_energy_reports_minima_rankings_and_dsm_by_level(
     root, _ = tiny_run
     assert diagnose(["--checkpoint", str(root / "tiny.pt"), "--data", str(root / "data"), "--objects", "3"]) == 0
     out = capsys.readouterr().out
-    assert "turn about z 5 deg" in out and "perturbed positives" in out and "k 1.00 (sigma 200.0 mm)" in out
+    assert "turn about z 5 deg" in out and "perturbed positives" in out and "k 1.00 (sigma 200.0 mm, 114.6 deg)" in out
     shares = [float(line.split()[-1]) for line in out.splitlines() if line.strip().startswith(("turn", "shift"))]
     assert len(shares) == 15 and all(0.0 <= s <= 1.0 for s in shares)
+
+
+def test_dsm_only_diagnosis_prints_only_the_loss_by_level(tiny_run, capsys):
+    from energy_export.diagnose import main as diagnose
+
+    root, _ = tiny_run
+    assert diagnose(["--checkpoint", str(root / "tiny.pt"), "--data", str(root / "data"), "--objects", "2",
+                     "--dsm-only"]) == 0
+    out = capsys.readouterr().out
+    assert "turn about" not in out and "perturbed positives" not in out
+    assert sum(line.strip().startswith("k ") for line in out.splitlines()) == 6
+
+
+def test_one_grasp_fit_learns_the_score_at_the_finest_level(tiny_run):
+    from energy_export.data import load_object, make_example, object_folders
+    from energy_export.fit_one import fit_one
+
+    root, _ = tiny_run
+    torch.manual_seed(0)
+    model = GraspEnergy(ModelConfig(radius=0.4, rotation_scale=3.0))  # the configuration tried (README)
+    for folder in object_folders(root / "data"):
+        ex = make_example(load_object(folder), 0, model.cfg, model.grasp_centre.numpy() * 0.1, None)
+        pos = np.flatnonzero(ex.positive & ex.supported) if ex is not None else []
+        if len(pos):
+            break
+    rows = fit_one(model, ex.R[pos[0]], ex.t[pos[0]], ex.cloud, 0.0, steps=80, report_every=40, log=lambda _: None)
+    assert [r[0] for r in rows] == [40, 80]
+    # A zero score gives 1.0; seeded, the loss falls to 0.56 (translation) and 0.76 (rotation) by step 80.
+    assert rows[-1][1] < min(0.7, rows[0][1]) and rows[-1][2] < min(0.9, rows[0][2]), rows
+
+
+def test_set_overrides_typed_fields_of_the_training_and_model_configurations():
+    cfg = override(PRESETS["shipped"], ["model.radius=0.4", "rank_weight=0", "model.head_hidden=[64, 32]"])
+    assert cfg.model.radius == 0.4 and cfg.rank_weight == 0.0 and isinstance(cfg.rank_weight, float)
+    assert cfg.model.head_hidden == [64, 32] and cfg.steps == PRESETS["shipped"].steps
+    assert PRESETS["shipped"].model.radius == 0.12  # the preset itself is untouched
+    for bad, says in (("model.radius=wide", "of type float"), ("nope=1", "no such field"), ("steps", "FIELD=VALUE"),
+                      ("model=1", "no such field"), ("steps=2.5", "of type int")):
+        with pytest.raises(ValueError, match=says):
+            override(PRESETS["shipped"], [bad])
 
 
 def test_ideal_denoiser_recovers_the_noise_of_one_positive_and_averages_between_two_equally_near():
@@ -211,3 +262,12 @@ def test_ideal_denoiser_recovers_the_noise_of_one_positive_and_averages_between_
     assert np.abs(far - z).max() < 1e-9
     mid = ideal_noise(R0, t0 + [[s, 0, 0]], np.concatenate([R0, R0]), np.concatenate([t0, t0 + [[2 * s, 0, 0]]]), s)
     assert np.abs(mid).max() < 1e-9  # +1 from the first, -1 from the second, equally likely
+    # Rotation noise 3 times the translation noise, as perturb() draws it for rotation_scale 3.
+    cfg = ModelConfig(rotation_scale=3.0)
+    k = torch.full((64,), 0.3)
+    Rs, ts, sig = perturb(torch.from_numpy(R0).float().expand(64, 3, 3), torch.from_numpy(t0).float().expand(64, 3),
+                          k, torch.from_numpy(z).float(), cfg)
+    s_k = float(sig[0, 0])
+    assert np.abs(so3_log(Rs.double().numpy() @ R0[0].T) - 3 * s_k * z[:, 3:]).max() < 1e-5
+    back = ideal_noise(Rs.double().numpy(), ts.double().numpy(), R0, t0, s_k, 3 * s_k)
+    assert np.abs(back - z).max() < 1e-4

@@ -5,6 +5,8 @@
 
 #include <random>
 
+#include <Eigen/Geometry>
+
 #include "support/support.hpp"
 #include "unidiff/diffusion/collision_guard.hpp"
 #include "unidiff/diffusion/langevin.hpp"
@@ -74,6 +76,34 @@ TEST(Langevin, TheSeedFixesTheSamples) {
   EXPECT_NE(a.energy_object, c.energy_object);
   EXPECT_EQ(a.evaluations, 48L * 30);
   for (const GraspPose& H : a.poses) EXPECT_LT((H.R.transpose() * H.R - Eigen::Matrix3f::Identity()).norm(), 1e-4f);
+}
+
+TEST(Langevin, RotationNoiseIsTheEnergysRotationScaleTimesTheTranslationNoise) {
+  // Noise only (a vanishing step with a large noise scale): the same seed draws the same numbers, so an energy
+  // trained with rotation noise twice the translation noise turns every sample twice as far and moves it as far.
+  const EnergyCloud P(cloud());
+  EnergyWeights w = loadEnergyWeights(defaultEnergyWeightsPath(), GripperModel::loadDefault().name());
+  w.info.rotation_scale = 1.0f;
+  const GraspEnergy one(w);
+  w.info.rotation_scale = 2.0f;
+  const GraspEnergy two(w);
+  LangevinConfig cfg = small();
+  cfg.annealed_steps = 1;  // one step at k = 0
+  cfg.refine_steps = 0;
+  cfg.step = 1e-8f;
+  cfg.noise = 1e3f;  // sqrt(c) * noise = 0.1 sigma(0)
+  LangevinConfig still = cfg;
+  still.annealed_steps = 0;
+  const LangevinSamples start = sampleLangevin(one, P, nullptr, still, 5);
+  const LangevinSamples a = sampleLangevin(one, P, nullptr, cfg, 5), b = sampleLangevin(two, P, nullptr, cfg, 5);
+  for (std::size_t i = 0; i < start.poses.size(); ++i) {
+    const Eigen::AngleAxisf turn_a(a.poses[i].R * start.poses[i].R.transpose());
+    const Eigen::AngleAxisf turn_b(b.poses[i].R * start.poses[i].R.transpose());
+    ASSERT_GT(turn_a.angle(), 1e-4f);
+    EXPECT_NEAR(turn_b.angle() / turn_a.angle(), 2.0f, 2e-2f) << i;
+    EXPECT_GT(turn_b.axis().dot(turn_a.axis()), 0.999f) << i;
+    EXPECT_LT((b.poses[i].t - a.poses[i].t).norm(), 1e-3f * (a.poses[i].t - start.poses[i].t).norm()) << i;
+  }
 }
 
 TEST(Langevin, SamplesEndOnTheCloudWithLowerEnergyThanTheyStarted) {

@@ -6,7 +6,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <functional>
 #include <new>
 #include <random>
 
@@ -125,6 +127,36 @@ TEST(EnergyWeights, BadFilesAreClearErrors) {
   flipped[flipped.size() - 7] = static_cast<char>(flipped[flipped.size() - 7] ^ 0x55);
   EXPECT_NE(message(write("flip.bin", flipped)).find("checksum"), std::string::npos);
   EXPECT_NE(message(defaultEnergyWeightsPath(), "some_other_gripper").find("trained for gripper"), std::string::npos);
+}
+
+TEST(EnergyWeights, RotationScaleIsReadFromTheHeaderAndIsOneWhereItIsMissing) {
+  TempDir dir;
+  std::ifstream in(defaultEnergyWeightsPath(), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::uint32_t header_len = 0;
+  std::memcpy(&header_len, bytes.data() + 8, 4);
+  const Json header = Json::parse(bytes.substr(12, header_len));
+  auto with_model = [&](const std::string& name, const std::function<void(Json&)>& edit) {
+    Json h = header;
+    edit(h["model"]);
+    const std::string text = h.dump();
+    const std::uint32_t n = static_cast<std::uint32_t>(text.size());
+    std::string out = bytes.substr(0, 8) + std::string(reinterpret_cast<const char*>(&n), 4) + text +
+                      bytes.substr(12 + header_len);
+    std::ofstream(dir / name, std::ios::binary) << out;
+    return dir / name;
+  };
+  EXPECT_FLOAT_EQ(loadEnergyWeights(with_model("three.bin", [](Json& m) { m["rotation_scale"] = 3.0; })).info.rotation_scale,
+                  3.0f);
+  EXPECT_FLOAT_EQ(loadEnergyWeights(with_model("none.bin", [](Json& m) { m.erase("rotation_scale"); })).info.rotation_scale,
+                  1.0f);
+  const auto negative = with_model("negative.bin", [](Json& m) { m["rotation_scale"] = -1.0; });
+  try {
+    loadEnergyWeights(negative);
+    ADD_FAILURE() << "a negative rotation scale was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
+  }
 }
 
 TEST(EnergyCloud, PreparedLikeTraining) {

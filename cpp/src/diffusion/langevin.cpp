@@ -39,6 +39,12 @@ LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& obj
   std::uniform_int_distribution<long> pick(0, target.size() - 1);
   const EnergyModelInfo& info = energy.info();
   const Eigen::Vector3f centre_in_grasp = energy.weights().grasp_centre;
+  // The energy was trained with rotation noise lambda times the translation noise: the steps are preconditioned
+  // by diag(1, 1, 1, lambda^2, lambda^2, lambda^2), so drift and noise on the rotation are lambda^2 and lambda times
+  // those on the translation (the same stationary density exp(-E)). The guards' barriers are preconditioned with
+  // the energy: with the lambda = 3 energy tried (README), leaving them out let its rotational drift turn grippers
+  // through the table (27 of 48 samples clear in the flat-bar test of test_diffusion, against 38).
+  const float lambda = info.rotation_scale;
 
   LangevinSamples out;
   const std::size_t n = static_cast<std::size_t>(cfg.samples);
@@ -82,8 +88,9 @@ LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& obj
     for (std::size_t i = 0; i < n; ++i) {
       const PoseTangent& g = (part && e_part[i] > e_obj[i]) ? g_part[i] : g_obj[i];
       PoseTangent phi = -0.5f * c * (g + g_guard[i]);
+      phi.tail<3>() *= lambda * lambda;
       if (sq > 0.0f)
-        for (int a = 0; a < 6; ++a) phi[a] += sq * normal(rng);
+        for (int a = 0; a < 6; ++a) phi[a] += (a < 3 ? sq : lambda * sq) * normal(rng);
       clip(phi, cfg.max_translation, cfg.max_rotation);
       out.poses[i] = applyTangent(out.poses[i], phi);
     }

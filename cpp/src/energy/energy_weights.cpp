@@ -153,11 +153,12 @@ EnergyWeights loadEnergyWeights(const std::filesystem::path& file, const std::st
   info.far_radius = static_cast<float>(requireNumber(m, "far_radius", input));
   info.sigma_min = static_cast<float>(requireNumber(m, "sigma_min", input));
   info.sigma_max = static_cast<float>(requireNumber(m, "sigma_max", input));
+  info.rotation_scale = m.contains("rotation_scale") ? static_cast<float>(requireNumber(m, "rotation_scale", input)) : 1.0f;
   info.voxel = static_cast<float>(requireNumber(m, "voxel", input));
   info.max_points = requireInt(m, "max_points", input);
   info.time_frequencies = requireInt(m, "time_frequencies", input);
   if (!(info.scale_m > 0) || !(info.radius > 0) || !(info.sigma_min > 0) || !(info.sigma_max > info.sigma_min) ||
-      !(info.voxel > 0)) {
+      !(info.voxel > 0) || !(info.rotation_scale > 0)) {
     throw InputError(input, "model hyper-parameters out of range");
   }
   info.provenance = h.value("provenance", Json::object());

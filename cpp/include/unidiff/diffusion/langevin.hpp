@@ -2,9 +2,11 @@
 // Annealed Langevin dynamics on SE(3) over the grasp energy: random initial
 // poses around the target cloud, `annealed_steps` steps with the noise level k
 // falling from k_start to 0, then `refine_steps` noise-free steps at k = 0; every
-// update phi = -(c/2) dE/dphi + sqrt(c) * noise * z is applied as
-// t <- t + dt, R <- exp(dw) R. Unconstrained: the energy on P. Part-guided:
-// each sample follows the gradient of the larger of E(H,k,P) and E(H,k,Pt).
+// update phi = -(c/2) M dE/dphi + sqrt(c) * noise * M^(1/2) z is applied as
+// t <- t + dt, R <- exp(dw) R, with M = diag(1, 1, 1, l^2, l^2, l^2) and l the
+// energy's rotation_scale (the ratio of rotation to translation noise in
+// training). Unconstrained: the energy on P. Part-guided: each sample follows
+// the gradient of the larger of E(H,k,P) and E(H,k,Pt).
 // Every step also follows the gradient of the guards active at its noise
 // level: barriers that keep the gripper above the plane the object rests on
 // (support_plane.hpp) and off the points it would hit (collision_guard.hpp).

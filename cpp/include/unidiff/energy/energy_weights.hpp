@@ -28,6 +28,7 @@ struct EnergyModelInfo {
   float far_radius = 0.3f;   ///< r0 of the far-field term
   float sigma_min = 0.02f;   ///< noise at k = 0
   float sigma_max = 2.0f;    ///< noise at k = 1
+  float rotation_scale = 1.0f;  ///< rotation noise = rotation_scale * sigma(k) radians (1 when the file names none)
   float voxel = 0.06f;       ///< voxel size clouds are down-sampled to
   int max_points = 1536;     ///< clouds are capped at this many points
   int time_frequencies = 4;  ///< sin/cos pairs of the noise-level embedding
