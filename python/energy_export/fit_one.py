@@ -19,9 +19,9 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from .data import load_object, make_example, object_folders
+from .data import LabelledObject, load_object, make_example, object_folders
 from .model import SCALE_M, GraspEnergy
-from .train import PRESETS, dsm_errors, override
+from .train import PRESETS, add_set_argument, dsm_errors, override
 
 
 def fit_one(model: GraspEnergy, R0: np.ndarray, t0: np.ndarray, cloud: np.ndarray, k: float, steps: int,
@@ -46,14 +46,20 @@ def fit_one(model: GraspEnergy, R0: np.ndarray, t0: np.ndarray, cloud: np.ndarra
     return rows
 
 
+def first_seen_positive(model: GraspEnergy, obj: LabelledObject):
+    """(R0, t0, cloud) of the first labelled positive the object's first view sees, or None."""
+    ex = make_example(obj, 0, model.cfg, model.grasp_centre.numpy() * SCALE_M, None)
+    pos = np.flatnonzero(ex.positive & ex.supported) if ex is not None else []
+    return (ex.R[pos[0]], ex.t[pos[0]], ex.cloud) if len(pos) else None
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--data", required=True, type=Path, help="dataset folder of `unidiffgrasp dataset`")
     ap.add_argument("--object", type=int, default=3, help="index of the object folder (default: %(default)s)")
     ap.add_argument("--k", type=float, default=0.0, help="noise level in [0, 1] (default: %(default)s)")
     ap.add_argument("--steps", type=int, default=300, help="optimizer steps (default: %(default)s)")
-    ap.add_argument("--set", action="append", default=[], metavar="model.FIELD=VALUE", dest="overrides",
-                    help="override a model field (model.rotation_scale=1); repeatable")
+    add_set_argument(ap, "override a model field (model.rotation_scale=1); repeatable")
     args = ap.parse_args(argv)
     torch.manual_seed(0)
     cfg = override(PRESETS["shipped"], args.overrides).model
@@ -62,13 +68,12 @@ def main(argv: list[str] | None = None) -> int:
     if not 0 <= args.object < len(folders):
         raise SystemExit(f"{args.data}: --object {args.object} is not one of its {len(folders)} objects")
     obj = load_object(folders[args.object])
-    ex = make_example(obj, 0, cfg, model.grasp_centre.numpy() * SCALE_M, None)
-    pos = np.flatnonzero(ex.positive & ex.supported) if ex is not None else []
-    if len(pos) == 0:
+    grasp = first_seen_positive(model, obj)
+    if grasp is None:
         raise SystemExit(f"{folders[args.object]}: no labelled positive seen by the first view")
     print(f"{folders[args.object].name} ({obj.category}): its first seen positive, k = {args.k}, "
           f"radius {cfg.radius * SCALE_M * 1000:.0f} mm, rotation noise {cfg.rotation_scale:g} x sigma")
-    fit_one(model, ex.R[pos[0]], ex.t[pos[0]], ex.cloud, args.k, args.steps)
+    fit_one(model, *grasp, args.k, args.steps)
     return 0
 
 

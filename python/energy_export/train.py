@@ -289,10 +289,14 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--init", type=Path, default=None, help="start from this checkpoint's weights")
     ap.add_argument("--perturbed-share", type=float, default=None,
                     help="share of ranking negatives drawn from perturbed positives that lost their label")
-    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", dest="overrides",
-                    help="override a field of the preset's TrainConfig or ModelConfig (model.radius=0.4, "
+    add_set_argument(ap, "override a field of the preset's TrainConfig or ModelConfig (model.radius=0.4, "
                          "rank_weight=0); repeatable")
     ap.add_argument("--threads", type=int, default=None, help="torch threads (default: all cores)")
+
+
+def add_set_argument(ap: argparse.ArgumentParser, help_text: str) -> None:
+    """--set FIELD=VALUE (repeatable) into args.overrides, for `override`."""
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", dest="overrides", help=help_text)
 
 
 def override(cfg: TrainConfig, assignments: list[str]) -> TrainConfig:

@@ -215,18 +215,14 @@ def test_dsm_only_diagnosis_prints_only_the_loss_by_level(tiny_run, capsys):
 
 
 def test_one_grasp_fit_learns_the_score_at_the_finest_level(tiny_run):
-    from energy_export.data import load_object, make_example, object_folders
-    from energy_export.fit_one import fit_one
+    from energy_export.data import load_object, object_folders
+    from energy_export.fit_one import first_seen_positive, fit_one
 
     root, _ = tiny_run
     torch.manual_seed(0)
     model = GraspEnergy(ModelConfig(radius=0.4, rotation_scale=3.0))  # the configuration tried (README)
-    for folder in object_folders(root / "data"):
-        ex = make_example(load_object(folder), 0, model.cfg, model.grasp_centre.numpy() * 0.1, None)
-        pos = np.flatnonzero(ex.positive & ex.supported) if ex is not None else []
-        if len(pos):
-            break
-    rows = fit_one(model, ex.R[pos[0]], ex.t[pos[0]], ex.cloud, 0.0, steps=80, report_every=40, log=lambda _: None)
+    grasp = next(g for g in (first_seen_positive(model, load_object(f)) for f in object_folders(root / "data")) if g)
+    rows = fit_one(model, *grasp, 0.0, steps=80, report_every=40, log=lambda _: None)
     assert [r[0] for r in rows] == [40, 80]
     # A zero score gives 1.0; seeded, the loss falls to 0.56 (translation) and 0.76 (rotation) by step 80.
     assert rows[-1][1] < min(0.7, rows[0][1]) and rows[-1][2] < min(0.9, rows[0][2]), rows
