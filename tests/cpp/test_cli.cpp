@@ -3,6 +3,7 @@
 // and what is wrong, and no output file.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 
@@ -72,10 +73,24 @@ class Cli : public ::testing::Test {
 
 TEST_F(Cli, TaskRunsGroundingThenDiffusionAndSelection) {
   const RunResult r = grasp({"--task", (dir / "task.json").string(), "--render", (dir / "render.png").string(),
-                             "--grasps-ply", (dir / "grippers.ply").string()});
+                             "--grasps-ply", (dir / "grippers.ply").string(), "--samples-json",
+                             (dir / "samples.json").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json res = readJsonFile(dir / "result.json");
   EXPECT_EQ(res["type"], "unidiffgrasp.result");
+  // Every diffusion sample before selection: a rigid pose, a finite energy, and as many on the part as the
+  // result's funnel counts.
+  const Json samples = readJsonFile(dir / "samples.json");
+  EXPECT_EQ(samples["type"], "unidiffgrasp.samples");
+  ASSERT_EQ(samples["samples"].size(), 128u);
+  int on_part = 0;
+  for (const Json& sample : samples["samples"]) {
+    const Eigen::Matrix4d T = requireMatrix4(sample, "T_base_grasp", "samples.json");
+    EXPECT_LT((T.topLeftCorner<3, 3>().transpose() * T.topLeftCorner<3, 3>() - Eigen::Matrix3d::Identity()).norm(), 1e-6);
+    EXPECT_TRUE(std::isfinite(sample["energy"].get<double>()));
+    on_part += sample["on_part"].get<bool>();
+  }
+  EXPECT_EQ(on_part, res["candidates"]["on_part"].get<int>());
   ASSERT_TRUE(std::filesystem::exists(dir / "grippers.ply"));
   if (!res["grasps"].empty()) {
     EXPECT_EQ(readSceneCloud(dir / "grippers.ply").cloud.size(), 56u);  // 7 boxes x 8 corners

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "support/support.hpp"
@@ -170,10 +172,39 @@ EnergyCloud barCloud(const std::vector<Eigen::Vector3d>& pts, const Normalisatio
 
 }  // namespace
 
+namespace {
+
+/// The plane's violations are linear in the translation, so the translation block of its Gauss-Newton matrix is
+/// its Hessian there: it must match the finite differences of the gradient. The whole matrix is symmetric and
+/// positive semi-definite.
+void expectGaussNewtonMatchesTheTranslationHessian(const SamplingGuard& guard, const GraspPose& H, float h,
+                                                   const std::string& where) {
+  PoseTangent g;
+  PoseHessian gn;
+  guard.evaluate(H, &g, &gn);
+  EXPECT_LE((gn - gn.transpose()).cwiseAbs().maxCoeff(), 1e-3f * gn.cwiseAbs().maxCoeff()) << where;
+  EXPECT_GE(Eigen::SelfAdjointEigenSolver<PoseHessian>(gn).eigenvalues().minCoeff(), -1e-3f * gn.norm()) << where;
+  for (int a = 0; a < 3; ++a) {
+    PoseTangent d = PoseTangent::Zero(), gp, gm;
+    d[a] = h;
+    guard.evaluate(applyTangent(H, d), &gp);
+    guard.evaluate(applyTangent(H, -d), &gm);
+    const Eigen::Vector3f fd = (gp - gm).head<3>() / (2 * h);
+    for (int b = 0; b < 3; ++b)
+      EXPECT_NEAR(gn(b, a), fd[b], 2e-2f * std::max(1.0f, gn.topLeftCorner<3, 3>().cwiseAbs().maxCoeff()))
+          << where << " d" << b << "/dt" << a;
+  }
+}
+
+}  // namespace
+
 TEST(SupportPlane, GradientMatchesFiniteDifferencesOnTheManifold) {
   const std::vector<Eigen::Vector3d> bar = flatBar();
   const Normalisation n = barNormalisation(bar);
-  const SupportPlaneGuard guard(Eigen::Vector3d(0.1, -0.2, 1.0), 0.01, GripperModel::loadDefault(), n, SupportPlaneConfig());
+  SupportPlaneConfig cfg;  // the poses below were drawn for these (a corner crossing the margin is a kink)
+  cfg.margin_m = 0.003;
+  cfg.weight = 400.0f;  // the finite differences of a stiffer barrier lose their digits in float
+  const SupportPlaneGuard guard(Eigen::Vector3d(0.1, -0.2, 1.0), 0.01, GripperModel::loadDefault(), n, cfg);
   std::mt19937_64 rng(5);
   std::normal_distribution<float> normal(0.0f, 1.0f);
   int active = 0;
@@ -192,6 +223,7 @@ TEST(SupportPlane, GradientMatchesFiniteDifferencesOnTheManifold) {
       const float fd = (guard.evaluate(applyTangent(H, d), nullptr) - guard.evaluate(applyTangent(H, -d), nullptr)) / (2 * h);
       EXPECT_NEAR(g[a], fd, 2e-2f * std::max(1.0f, std::abs(fd))) << "trial " << trial << " axis " << a;
     }
+    expectGaussNewtonMatchesTheTranslationHessian(guard, H, 1e-3f, "trial " + std::to_string(trial));
   }
   EXPECT_GE(active, 5);
 }
@@ -199,10 +231,11 @@ TEST(SupportPlane, GradientMatchesFiniteDifferencesOnTheManifold) {
 TEST(SupportPlane, KeepsSampledGrippersOutOfTheTableUnderAFlatBar) {
   // The energy only ever saw objects alone: without the barrier almost every
   // sample on a bar lying on the table puts a finger under it, through the
-  // table (1 of 48 clear on the shipped weights); with it, almost none does
-  // (46 of 48), and about a quarter are grasps of the bar from above, the
-  // grasp centre within 1.5 cm of it (the rest hover higher and have
-  // nothing between their pads, which selection drops).
+  // table (0 of 48 clear on the shipped weights); with it, none does (48 of
+  // 48; the explicit step of the barrier used before gave 46, and 38 with
+  // the 40 mm energy the README tried), and 15 are grasps of the bar from
+  // above, the grasp centre within 1.5 cm of it (the rest hover higher and
+  // have nothing between their pads, which selection drops).
   const std::vector<Eigen::Vector3d> bar = flatBar();
   const Normalisation n = barNormalisation(bar);
   const EnergyCloud P = barCloud(bar, n);
@@ -222,7 +255,7 @@ TEST(SupportPlane, KeepsSampledGrippersOutOfTheTableUnderAFlatBar) {
   };
   const Counts without = count(sampleLangevin(energy(), P, nullptr, small(), 21));
   const Counts with = count(sampleLangevin(energy(), P, nullptr, small(), 21, {&guard}));
-  EXPECT_GE(with.clear, 40) << "without the barrier " << without.clear;
+  EXPECT_GE(with.clear, 46) << "without the barrier " << without.clear;
   EXPECT_LE(without.clear, 8);
   EXPECT_GE(with.grasps, 8) << "without the barrier " << without.grasps;
   EXPECT_GE(with.grasps, without.grasps + 6);

@@ -21,6 +21,7 @@
 #include "unidiff/grounding/grounding.hpp"
 #include "unidiff/io/atomic_write.hpp"
 #include "unidiff/io/gripper_mesh.hpp"
+#include "unidiff/io/json_file.hpp"
 #include "unidiff/io/mask.hpp"
 #include "unidiff/io/overlay.hpp"
 #include "unidiff/io/png.hpp"
@@ -45,6 +46,7 @@ struct GraspOptions {
   std::uint64_t seed = 0;
   std::string render;
   std::string grasps_ply;
+  std::string samples_json;
   std::string weights;
   bool quiet = false;
   std::string watch;
@@ -98,6 +100,13 @@ Json countsToJson(const std::map<std::string, long long>& counts) {
   Json j = Json::object();
   for (const auto& [k, v] : counts) j[k] = v;
   return j;
+}
+
+Json samplesToJson(const std::vector<SampledGrasp>& samples) {
+  Json list = Json::array();
+  for (const SampledGrasp& s : samples)
+    list.push_back({{"T_base_grasp", matrix4ToJson(s.T_base_grasp.matrix())}, {"energy", s.energy}, {"on_part", s.on_part}});
+  return {{"type", "unidiffgrasp.samples"}, {"version", 1}, {"samples", list}};
 }
 
 void renderPlan(const std::filesystem::path& file, const SceneScan& scan, const Camera& camera, const GroundedScene& g,
@@ -166,6 +175,7 @@ int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanne
   requireOutputFolder(out);  // refuse bad output paths before any work
   if (!o.render.empty()) requireOutputFolder(o.render);
   if (!o.grasps_ply.empty()) requireOutputFolder(o.grasps_ply);
+  if (!o.samples_json.empty()) requireOutputFolder(o.samples_json);
 
   const SceneScan scan = readScene(in.scene, in.camera);
   GroundingInputs gi;
@@ -206,6 +216,7 @@ int plan(const GraspOptions& o, const PlannerConfig& base_cfg, const GraspPlanne
     for (const GraspResult& gr : r.grasps) drawn.push_back({gr.T_camera_grasp, gr.open_width, cv::Vec3b(255, 0, 255)});
     writeGripperPly(o.grasps_ply, planner.gripper(), drawn);
   }
+  if (!o.samples_json.empty()) writeJsonFileAtomic(o.samples_json, samplesToJson(samples));
   for (const auto& s : timer.stages()) r.timing_ms.push_back(s);
   r.timing_ms.emplace_back("total", timer.totalMs());
   writeResult(out, r);
@@ -311,6 +322,8 @@ int runGraspCli(int argc, char** argv) {
   app.add_option("--seed", o.seed, "random seed")->capture_default_str();
   app.add_option("--render", o.render, "PNG of the scene with what was grounded and chosen drawn in");
   app.add_option("--grasps-ply", o.grasps_ply, "PLY of the chosen gripper(s) as boxes, camera frame (opens with scene.ply)");
+  app.add_option("--samples-json", o.samples_json,
+                 "JSON of every diffusion sample (base frame, E(H,0,P), on the part), before any selection");
   app.add_option("--weights", o.weights, "exported energy weights (default: models/energy/energy.bin)");
   app.add_flag("--quiet", o.quiet, "print nothing on success");
   app.add_option("--watch", o.watch, "serve a channel folder: DIR/tasks/*.json -> DIR/results/<id>.json (+ .png)");

@@ -74,7 +74,8 @@ void CollisionGuard::forEachInside(const GraspPose& H, Visit visit) const {
   }
 }
 
-float CollisionGuard::evaluate(const GraspPose& H, PoseTangent* grad) const {
+float CollisionGuard::evaluate(const GraspPose& H, PoseTangent* grad, PoseHessian* gauss_newton) const {
+  if (gauss_newton) gauss_newton->setZero();
   // The hits are summed in the order of the points as given, box by box, so
   // that the sums (and the sampler's paths) do not depend on the grid.
   struct Hit {

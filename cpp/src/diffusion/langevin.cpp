@@ -40,11 +40,12 @@ LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& obj
   const EnergyModelInfo& info = energy.info();
   const Eigen::Vector3f centre_in_grasp = energy.weights().grasp_centre;
   // The energy was trained with rotation noise lambda times the translation noise: the steps are preconditioned
-  // by diag(1, 1, 1, lambda^2, lambda^2, lambda^2), so drift and noise on the rotation are lambda^2 and lambda times
-  // those on the translation (the same stationary density exp(-E)). The guards' barriers are preconditioned with
-  // the energy: with the lambda = 3 energy tried (README), leaving them out let its rotational drift turn grippers
-  // through the table (27 of 48 samples clear in the flat-bar test of test_diffusion, against 38).
+  // by M = diag(1, 1, 1, lambda^2, lambda^2, lambda^2), so drift and noise on the rotation are lambda^2 and lambda
+  // times those on the translation (the same stationary density exp(-E)).
   const float lambda = info.rotation_scale;
+  const PoseTangent m_inverse =
+      (PoseTangent() << 1.0f, 1.0f, 1.0f, 1.0f / (lambda * lambda), 1.0f / (lambda * lambda), 1.0f / (lambda * lambda))
+          .finished();
 
   LangevinSamples out;
   const std::size_t n = static_cast<std::size_t>(cfg.samples);
@@ -63,6 +64,7 @@ LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& obj
   }
   std::vector<float> e_obj, e_part;
   std::vector<PoseTangent> g_obj, g_part, g_guard(n);
+  std::vector<PoseHessian> h_guard(n);
   auto step = [&](float k, float c, float noise) {
     energy.evaluate(object, out.poses, k, e_obj, &g_obj);
     out.evaluations += cfg.samples;
@@ -78,17 +80,33 @@ LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& obj
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < static_cast<long>(n); ++i) {
       PoseTangent& sum = g_guard[static_cast<std::size_t>(i)];
+      PoseHessian& curvature = h_guard[static_cast<std::size_t>(i)];
       sum.setZero();
+      curvature.setZero();
       PoseTangent g;
+      PoseHessian h;
       for (const SamplingGuard* guard : active) {
-        guard->evaluate(out.poses[static_cast<std::size_t>(i)], &g);
+        guard->evaluate(out.poses[static_cast<std::size_t>(i)], &g, &h);
         sum += g;
+        curvature += h;
       }
     }
     for (std::size_t i = 0; i < n; ++i) {
       const PoseTangent& g = (part && e_part[i] > e_obj[i]) ? g_part[i] : g_obj[i];
-      PoseTangent phi = -0.5f * c * (g + g_guard[i]);
-      phi.tail<3>() *= lambda * lambda;
+      // The drift -(c/2) M dE/dphi, with the Gauss-Newton curvature B of the guards that give one (the table's)
+      // taken implicitly where a gripper is in them: -((2/c) M^-1 + B)^-1 dE/dphi. An explicit step on a barrier
+      // of stiffness w overshoots once (c/2) w (points inside) > 2, which the table's barrier at w = 400 passed
+      // at every noise level (at k = 0, c/2 w = 0.8 per point): grippers bounced through the table instead of
+      // resting on it.
+      PoseTangent phi;
+      if (h_guard[i].isZero()) {
+        phi = -0.5f * c * (g + g_guard[i]);
+        phi.tail<3>() *= lambda * lambda;
+      } else {
+        PoseHessian A = h_guard[i];
+        A.diagonal() += (2.0f / c) * m_inverse;
+        phi = -A.ldlt().solve(g + g_guard[i]);
+      }
       if (sq > 0.0f)
         for (int a = 0; a < 6; ++a) phi[a] += (a < 3 ? sq : lambda * sq) * normal(rng);
       clip(phi, cfg.max_translation, cfg.max_rotation);

@@ -28,18 +28,20 @@ SupportPlaneGuard::SupportPlaneGuard(const Eigen::Vector3d& normal, double offse
   for (std::size_t j = 0; j < corners.size(); ++j) points_.col(static_cast<Eigen::Index>(j)) = (corners[j] / norm.scale).cast<float>();
 }
 
-float SupportPlaneGuard::evaluate(const GraspPose& H, PoseTangent* grad) const {
+float SupportPlaneGuard::evaluate(const GraspPose& H, PoseTangent* grad, PoseHessian* gauss_newton) const {
   float energy = 0.0f;
   if (grad) grad->setZero();
+  if (gauss_newton) gauss_newton->setZero();
   for (Eigen::Index j = 0; j < points_.cols(); ++j) {
     const Eigen::Vector3f a = H.R * points_.col(j);
     const float r = margin_ - (n_.dot(a + H.t) + d_);
     if (r <= 0.0f) continue;
     energy += 0.5f * weight_ * r * r;
-    if (grad) {  // dh/d(dt) = n, dh/d(dw) = a x n (exp(dw) R q moves by dw x a)
-      grad->head<3>() -= weight_ * r * n_;
-      grad->tail<3>() -= weight_ * r * a.cross(n_);
-    }
+    PoseTangent J;  // dr/dphi: the height grows by n along dt and by a x n along dw (exp(dw) R q moves by dw x a)
+    J.head<3>() = -n_;
+    J.tail<3>() = -a.cross(n_);
+    if (grad) *grad += weight_ * r * J;
+    if (gauss_newton) *gauss_newton += weight_ * J * J.transpose();
   }
   return energy;
 }

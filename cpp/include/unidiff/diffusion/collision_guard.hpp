@@ -42,7 +42,9 @@ class CollisionGuard : public SamplingGuard {
   CollisionGuard(const std::vector<Eigen::Vector3d>& points_m, const GripperModel& gripper, const Normalisation& norm,
                  const CollisionGuardConfig& cfg);
 
-  float evaluate(const GraspPose& H, PoseTangent* grad) const override;
+  /// Reports no Gauss-Newton curvature: the sampler steps this barrier explicitly (sampling_guard.hpp; the
+  /// README's single-arm section has the measurements behind that).
+  float evaluate(const GraspPose& H, PoseTangent* grad, PoseHessian* gauss_newton = nullptr) const override;
   bool activeAt(float k) const override { return k <= k_max_; }
 
   /// How many points lie inside the grown boxes at H.

@@ -9,7 +9,9 @@
 // the gradient of the larger of E(H,k,P) and E(H,k,Pt).
 // Every step also follows the gradient of the guards active at its noise
 // level: barriers that keep the gripper above the plane the object rests on
-// (support_plane.hpp) and off the points it would hit (collision_guard.hpp).
+// (support_plane.hpp) and off the points it would hit (collision_guard.hpp);
+// where a guard gives its Gauss-Newton curvature B (the plane's), the drift
+// is -((2/c) M^-1 + B)^-1 times the gradient, stable at any stiffness.
 // Batched over all samples at once (the energy splits them over the cores);
 // the random draws are serial, so a seed gives the same samples on any
 // thread count.

@@ -22,10 +22,19 @@ namespace unidiff {
 
 struct SupportPlaneConfig {
   bool enabled = true;
-  double margin_m = 0.003;  ///< gripper points are pushed up until this far (m) above the plane
-  /// Stiffness per normalised unit^2 (the energy's 0.1 m): a finger 1 cm
-  /// through the plane costs about as much as the whole learned energy range.
-  float weight = 400.0f;
+  /// Gripper points are pushed up until this far (m) above the plane. With
+  /// 3 mm, grippers resting on the barrier still meet the noisy table points
+  /// in the scene check: on Table 1's pliers_001, 1 of 128 samples passed
+  /// it, against 8 with 5 mm and 17 with 6 mm. Higher lifts the pads off
+  /// low parts: on the 15 mm flat bar of test_diffusion, 39 of 96 samples
+  /// grasp it with 3 mm, 32 with 5 mm and 5 with 6 mm.
+  double margin_m = 0.005;
+  /// Stiffness per normalised unit^2 (the energy's 0.1 m). The sampler takes
+  /// the barrier's curvature implicitly, so any stiffness is stable; where
+  /// the energy presses a gripper down with gradient g (about 100 per unit),
+  /// it rests g / weight below the margin: 0.1 mm at 10^4, against 2.5 mm
+  /// at the 400 an explicit step allowed.
+  float weight = 10000.0f;
 };
 
 class SupportPlaneGuard : public SamplingGuard {
@@ -35,7 +44,7 @@ class SupportPlaneGuard : public SamplingGuard {
   SupportPlaneGuard(const Eigen::Vector3d& normal, double offset, const GripperModel& gripper,
                     const Normalisation& norm, const SupportPlaneConfig& cfg);
 
-  float evaluate(const GraspPose& H, PoseTangent* grad) const override;
+  float evaluate(const GraspPose& H, PoseTangent* grad, PoseHessian* gauss_newton = nullptr) const override;
 
   /// Smallest signed height (normalised units) of a gripper point above the plane.
   float clearance(const GraspPose& H) const;
