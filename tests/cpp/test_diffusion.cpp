@@ -201,9 +201,8 @@ void expectGaussNewtonMatchesTheTranslationHessian(const SamplingGuard& guard, c
 TEST(SupportPlane, GradientMatchesFiniteDifferencesOnTheManifold) {
   const std::vector<Eigen::Vector3d> bar = flatBar();
   const Normalisation n = barNormalisation(bar);
-  SupportPlaneConfig cfg;  // the poses below were drawn for these (a corner crossing the margin is a kink)
-  cfg.margin_m = 0.003;
-  cfg.weight = 400.0f;  // the finite differences of a stiffer barrier lose their digits in float
+  SupportPlaneConfig cfg;  // the default stiffness: the finite differences of a stiffer barrier lose their digits in float
+  cfg.implicit = true;     // so that it reports its Gauss-Newton matrix
   const SupportPlaneGuard guard(Eigen::Vector3d(0.1, -0.2, 1.0), 0.01, GripperModel::loadDefault(), n, cfg);
   std::mt19937_64 rng(5);
   std::normal_distribution<float> normal(0.0f, 1.0f);
@@ -231,11 +230,10 @@ TEST(SupportPlane, GradientMatchesFiniteDifferencesOnTheManifold) {
 TEST(SupportPlane, KeepsSampledGrippersOutOfTheTableUnderAFlatBar) {
   // The energy only ever saw objects alone: without the barrier almost every
   // sample on a bar lying on the table puts a finger under it, through the
-  // table (0 of 48 clear on the shipped weights); with it, none does (48 of
-  // 48; the explicit step of the barrier used before gave 46, and 38 with
-  // the 40 mm energy the README tried), and 15 are grasps of the bar from
-  // above, the grasp centre within 1.5 cm of it (the rest hover higher and
-  // have nothing between their pads, which selection drops).
+  // table (1 of 48 clear on the shipped weights); with it, almost none does
+  // (46 of 48), and about a quarter are grasps of the bar from above, the
+  // grasp centre within 1.5 cm of it (the rest hover higher and have
+  // nothing between their pads, which selection drops).
   const std::vector<Eigen::Vector3d> bar = flatBar();
   const Normalisation n = barNormalisation(bar);
   const EnergyCloud P = barCloud(bar, n);
@@ -255,10 +253,21 @@ TEST(SupportPlane, KeepsSampledGrippersOutOfTheTableUnderAFlatBar) {
   };
   const Counts without = count(sampleLangevin(energy(), P, nullptr, small(), 21));
   const Counts with = count(sampleLangevin(energy(), P, nullptr, small(), 21, {&guard}));
-  EXPECT_GE(with.clear, 46) << "without the barrier " << without.clear;
+  EXPECT_GE(with.clear, 40) << "without the barrier " << without.clear;
   EXPECT_LE(without.clear, 8);
   EXPECT_GE(with.grasps, 8) << "without the barrier " << without.grasps;
   EXPECT_GE(with.grasps, without.grasps + 6);
+  // Stepped explicitly, a stiffer barrier overshoots: at 10^4, 46 of 48 clear, but the clipped kicks throw all
+  // but 4 off the bar; stepped implicitly (SupportPlaneConfig::implicit) 47 are clear and 21 grasp it.
+  SupportPlaneConfig stiff;
+  stiff.weight = 10000.0f;
+  const SupportPlaneGuard explicit_stiff(Eigen::Vector3d::UnitZ(), 0.0, GripperModel::loadDefault(), n, stiff);
+  stiff.implicit = true;
+  const SupportPlaneGuard implicit_stiff(Eigen::Vector3d::UnitZ(), 0.0, GripperModel::loadDefault(), n, stiff);
+  const Counts bounced = count(sampleLangevin(energy(), P, nullptr, small(), 21, {&explicit_stiff}));
+  const Counts held = count(sampleLangevin(energy(), P, nullptr, small(), 21, {&implicit_stiff}));
+  EXPECT_GE(held.clear, 44);
+  EXPECT_GE(held.grasps, bounced.grasps + 8) << "explicit " << bounced.grasps << ", implicit " << held.grasps;
 }
 
 namespace {

@@ -59,6 +59,8 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   addd("support", d.support.enabled, "keep the grippers above the table plane while sampling (a barrier on the energy)");
   addd("support-margin", d.support.margin_m, "m; gripper points are pushed up until this far above the table plane");
   addd("support-weight", d.support.weight, "stiffness of the table barrier (per (0.1 m)^2)");
+  addd("support-implicit", d.support.implicit,
+       "step the table barrier implicitly (stable at any stiffness; with the 40 mm energy: weight 10000, margin 0.006)");
   addd("collision-single", d.collision.single_arm,
        "single-arm tasks: keep the open grippers off the scene points and the shadow while sampling (a barrier; 0/1)");
   addd("collision-dual", d.collision.dual_arm, "dual-arm tasks: the same barrier (0/1)");

@@ -20,6 +20,7 @@ SupportPlaneGuard::SupportPlaneGuard(const Eigen::Vector3d& normal, double offse
   d_ = static_cast<float>((n.dot(norm.centre) + offset / length) / norm.scale);
   margin_ = static_cast<float>(cfg.margin_m / norm.scale);
   weight_ = cfg.weight;
+  implicit_ = cfg.implicit;
   std::vector<Eigen::Vector3d> corners;
   for (const GripperBox& b : gripper.boxes()) {
     for (const Eigen::Vector3d& c : gripper.boxCorners(b, gripper.widthMax())) corners.push_back(c);
@@ -41,7 +42,7 @@ float SupportPlaneGuard::evaluate(const GraspPose& H, PoseTangent* grad, PoseHes
     J.head<3>() = -n_;
     J.tail<3>() = -a.cross(n_);
     if (grad) *grad += weight_ * r * J;
-    if (gauss_newton) *gauss_newton += weight_ * J * J.transpose();
+    if (gauss_newton && implicit_) *gauss_newton += weight_ * J * J.transpose();
   }
   return energy;
 }

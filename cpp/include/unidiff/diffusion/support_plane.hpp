@@ -22,19 +22,21 @@ namespace unidiff {
 
 struct SupportPlaneConfig {
   bool enabled = true;
-  /// Gripper points are pushed up until this far (m) above the plane. With
-  /// 3 mm, grippers resting on the barrier still meet the noisy table points
-  /// in the scene check: on Table 1's pliers_001, 1 of 128 samples passed
-  /// it, against 8 with 5 mm and 17 with 6 mm. Higher lifts the pads off
-  /// low parts: on the 15 mm flat bar of test_diffusion, 39 of 96 samples
-  /// grasp it with 3 mm, 32 with 5 mm and 5 with 6 mm.
-  double margin_m = 0.005;
-  /// Stiffness per normalised unit^2 (the energy's 0.1 m). The sampler takes
-  /// the barrier's curvature implicitly, so any stiffness is stable; where
-  /// the energy presses a gripper down with gradient g (about 100 per unit),
-  /// it rests g / weight below the margin: 0.1 mm at 10^4, against 2.5 mm
-  /// at the 400 an explicit step allowed.
-  float weight = 10000.0f;
+  double margin_m = 0.003;  ///< gripper points are pushed up until this far (m) above the plane
+  /// Stiffness per normalised unit^2 (the energy's 0.1 m): a finger 1 cm
+  /// through the plane costs about as much as the whole learned energy range.
+  float weight = 400.0f;
+  /// Whether the sampler takes the barrier's curvature implicitly (it then
+  /// reports its Gauss-Newton matrix). An explicit step overshoots once c/2
+  /// times the curvature passes 2, which at 400 it does at every noise level
+  /// (0.8 per corner inside at k = 0): grippers bounce through the plane
+  /// rather than rest on it. Stepped implicitly, any stiffness is stable
+  /// (where the energy presses a gripper down with gradient g, it rests
+  /// g / weight below the margin). That rescued the 40 mm energy the README
+  /// tried (with weight 10^4 and margin 6 mm), but with the shipped energy
+  /// it lowered Table 1's GSR from 0.82 to 0.78 (23 trials lost, 13 won,
+  /// weight 10^4, margin 5 mm), so it is off.
+  bool implicit = false;
 };
 
 class SupportPlaneGuard : public SamplingGuard {
@@ -52,6 +54,7 @@ class SupportPlaneGuard : public SamplingGuard {
  private:
   Eigen::Vector3f n_;
   float d_ = 0, margin_ = 0, weight_ = 0;
+  bool implicit_ = false;
   Eigen::Matrix3Xf points_;  ///< grasp frame, normalised units
 };
 
