@@ -41,7 +41,9 @@ LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& obj
   const Eigen::Vector3f centre_in_grasp = energy.weights().grasp_centre;
   // The energy was trained with rotation noise lambda times the translation noise: the steps are preconditioned
   // by M = diag(1, 1, 1, lambda^2, lambda^2, lambda^2), so drift and noise on the rotation are lambda^2 and lambda
-  // times those on the translation (the same stationary density exp(-E)).
+  // times those on the translation (the same stationary density exp(-E)). The guards' gradients are preconditioned
+  // with the energy's: leaving them out let the lambda = 3 energy tried (README) turn grippers through the table
+  // (27 of 48 samples clear in the flat-bar test of test_diffusion, against 38).
   const float lambda = info.rotation_scale;
   const PoseTangent m_inverse =
       (PoseTangent() << 1.0f, 1.0f, 1.0f, 1.0f / (lambda * lambda), 1.0f / (lambda * lambda), 1.0f / (lambda * lambda))

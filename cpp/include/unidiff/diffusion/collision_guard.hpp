@@ -42,8 +42,8 @@ class CollisionGuard : public SamplingGuard {
   CollisionGuard(const std::vector<Eigen::Vector3d>& points_m, const GripperModel& gripper, const Normalisation& norm,
                  const CollisionGuardConfig& cfg);
 
-  /// Reports no Gauss-Newton curvature: the sampler steps this barrier explicitly (sampling_guard.hpp; the
-  /// README's single-arm section has the measurements behind that).
+  /// Reports no Gauss-Newton curvature, so the sampler steps this barrier explicitly: stepped implicitly (tried),
+  /// it left grippers resting against the noisy points, and the scene check dropped more of them.
   float evaluate(const GraspPose& H, PoseTangent* grad, PoseHessian* gauss_newton = nullptr) const override;
   bool activeAt(float k) const override { return k <= k_max_; }
 
