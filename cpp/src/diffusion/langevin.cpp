@@ -45,9 +45,8 @@ LangevinSamples sampleLangevin(const GraspEnergy& energy, const EnergyCloud& obj
   // with the energy's: leaving them out let the lambda = 3 energy tried (README) turn grippers through the table
   // (27 of 48 samples clear in the flat-bar test of test_diffusion, against 38).
   const float lambda = info.rotation_scale;
-  const PoseTangent m_inverse =
-      (PoseTangent() << 1.0f, 1.0f, 1.0f, 1.0f / (lambda * lambda), 1.0f / (lambda * lambda), 1.0f / (lambda * lambda))
-          .finished();
+  PoseTangent m_inverse = PoseTangent::Ones();
+  m_inverse.tail<3>().setConstant(1.0f / (lambda * lambda));
 
   LangevinSamples out;
   const std::size_t n = static_cast<std::size_t>(cfg.samples);
