@@ -3,6 +3,8 @@
 // collision-free and in force closure, the two arms kept apart on the way.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <Eigen/Geometry>
 
 #include "support/box_surface.hpp"
@@ -47,6 +49,28 @@ TEST(EstimateSurface, NormalsOfAnObservedBoxFaceTheCamera) {
   }
   EXPECT_EQ(top_ok, top);
   EXPECT_EQ(front_ok, front);
+}
+
+TEST(EstimateSurface, ASparseCloudTakesItsNormalsFromADenserOne) {
+  // A flat patch (normal +z) sampled 8 mm x 12 mm apart, as P is on a
+  // laptop, with half a millimetre of depth noise; and at 1 mm.
+  std::vector<Eigen::Vector3d> sparse, dense;
+  for (double u = -0.06; u <= 0.06 + 1e-9; u += 0.008)
+    for (double v = -0.06; v <= 0.06 + 1e-9; v += 0.012)
+      sparse.emplace_back(u, v, 0.0005 * std::sin(370 * u + 530 * v));
+  for (double u = -0.065; u <= 0.065 + 1e-9; u += 0.001)
+    for (double v = -0.065; v <= 0.065 + 1e-9; v += 0.001) dense.emplace_back(u, v, 0.0005);
+  const Eigen::Vector3d camera(0, 0, 1);
+  const auto levelShare = [](const SurfacePoints& s) {
+    int level = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) level += s.normal(i).z() > 0.99;
+    return static_cast<double>(level) / static_cast<double>(std::max<std::size_t>(1, s.size()));
+  };
+  const SurfacePoints own = estimateSurface(sparse, camera, 0.01);
+  const SurfacePoints from_dense = estimateSurface(sparse, camera, 0.01, &dense);
+  ASSERT_EQ(from_dense.size(), sparse.size());
+  EXPECT_LT(levelShare(own), 0.1);  // a 10 mm neighbourhood here is one row: its PCA normal lies across it
+  EXPECT_EQ(levelShare(from_dense), 1.0);
 }
 
 TEST(PadContacts, SignAmbiguousNormalsAreOrientedToThePads) {

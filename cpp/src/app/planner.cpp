@@ -10,6 +10,7 @@
 #include "unidiff/collision/cloud_collider.hpp"
 #include "unidiff/diffusion/langevin.hpp"
 #include "unidiff/energy/energy_cloud.hpp"
+#include "unidiff/grounding/cloud_filter.hpp"
 #include "unidiff/selection/pad_contacts.hpp"
 #include "unidiff/selection/part_hit.hpp"
 #include "unidiff/selection/single_arm.hpp"
@@ -157,6 +158,13 @@ std::optional<Plane> supportPlane(const std::optional<Plane>& table, const std::
                                   const PlannerConfig& cfg) {
   if (cfg.diffusion.support.enabled && table && standsOn(object, *table)) return table;
   return std::nullopt;
+}
+
+/// The object's observed surface (the pads' contacts, force closure): P's
+/// points with normals from its dense points at StabilityConfig::normal_voxel.
+SurfacePoints observedSurface(const GroundedScene& g, const Camera& camera, const StabilityConfig& cfg) {
+  const std::vector<Eigen::Vector3d> dense = finitePoints(voxelDownsample(g.object_dense, cfg.normal_voxel));
+  return estimateSurface(finitePoints(g.object), camera.T_base_camera.translation(), cfg.normal_radius, &dense);
 }
 
 double halfDiagonal(const std::vector<Eigen::Vector3d>& points) {
@@ -338,7 +346,7 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   timer.mark("centring");
   const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links, &gripper());
   timer.mark("arm_collider");
-  const SurfacePoints surface = estimateSurface(object, camera.T_base_camera.translation(), cfg.stability.normal_radius);
+  const SurfacePoints surface = observedSurface(g, camera, cfg.stability);
   timer.mark("surface_normals");
   const DualArmSelection sel = selectDualArm(left.candidates, right.candidates, scene, surface, halfDiagonal(object),
                                              robot_, gripper().pregraspDistance(), cfg.selection, cfg.dual,

@@ -118,6 +118,7 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   StabilityConfig& q = cfg.stability;
   auto addq = adder("stability", "Stability (force closure on the observed surface)");
   addq("normal-radius", q.normal_radius, "m; neighbourhood of the surface normals of P (contacts)");
+  addq("normal-voxel", q.normal_voxel, "m; the observed object points are down-sampled to this voxel for those normals");
   addq("friction", q.force_closure.friction, "friction coefficient at the pads");
   addq("min-epsilon", q.force_closure.min_epsilon,
        "a pair is in force closure when the Ferrari-Canny epsilon of its four pads exceeds this");

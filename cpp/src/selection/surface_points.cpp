@@ -28,14 +28,25 @@ void SurfacePoints::radiusSearch(const Eigen::Vector3d& centre, double radius, s
   tree_->radiusSearch(q, radius, out, d2);
 }
 
-SurfacePoints estimateSurface(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& viewpoint, double radius) {
+namespace {
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr toPcl(const std::vector<Eigen::Vector3d>& points) {
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   cloud->reserve(points.size());
   for (const auto& p : points) cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+  return cloud;
+}
+
+}  // namespace
+
+SurfacePoints estimateSurface(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& viewpoint, double radius,
+                              const std::vector<Eigen::Vector3d>* search_surface) {
+  const auto cloud = toPcl(points);
   pcl::PointCloud<pcl::Normal> normals;
   if (!cloud->empty()) {
     pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
     ne.setInputCloud(cloud);
+    if (search_surface && !search_surface->empty()) ne.setSearchSurface(toPcl(*search_surface));
     ne.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
     ne.setRadiusSearch(radius);
     ne.setViewPoint(static_cast<float>(viewpoint.x()), static_cast<float>(viewpoint.y()), static_cast<float>(viewpoint.z()));

@@ -16,7 +16,9 @@ outcome, in this order:
 * slipped: the object left a finger during the lift or the hold, or did
   not rise far enough.
 
-Part-guided single-arm results also say how large a patch the chosen
+Dual-arm pairs are tallied by the higher energy E(H,0,P) of their two
+grasps, on either side of -4.0, per category. Part-guided
+single-arm results also say how large a patch the chosen
 grasp's better pad closes on (``selection.patch_area_m2``, measured on the
 object's dense cloud); the lift rate is printed on either side of the
 planner's threshold (``--selection.min-patch-area``, 3 cm^2). Several KEEP
@@ -53,13 +55,16 @@ def outcome(result: dict, sim: dict | None) -> str:
 
 
 PATCH_M2 = 3e-4  # the planner's default --selection.min-patch-area
+PAIR_ENERGY = -4.0  # about the lowest third of the executed pairs' higher energies (Table 2, shipped energy)
 
 
 def tally(keeps: list[Path], methods: list[str] | None = None) -> tuple[dict[str, Counter], dict[str, Counter]]:
     """Per method: outcome counts, and what stopped the arms that stopped short (robot-contact pairs).
 
     Counts under "patch >= ..." / "patch < ..." tally the trials with a
-    measured pad patch, "...: lifted" those of them that lifted and held.
+    measured pad patch, "...: lifted" those of them that lifted and held;
+    "pair <category> below ..." / "at or above ..." the executed pairs by
+    the higher E(H,0,P) of their two grasps, the same way.
     """
     counts: dict[str, Counter] = defaultdict(Counter)
     blockers: dict[str, Counter] = defaultdict(Counter)
@@ -77,6 +82,12 @@ def tally(keeps: list[Path], methods: list[str] | None = None) -> tuple[dict[str
         patch = result.get("selection", {}).get("patch_area_m2")
         if patch is not None and o != "no grasp":
             side = f"patch >= {PATCH_M2 * 1e4:g} cm^2" if patch >= PATCH_M2 else f"patch < {PATCH_M2 * 1e4:g} cm^2"
+            counts[method][side] += 1
+            counts[method][side + ": lifted"] += o == "lifted and held"
+        if len(result.get("grasps", [])) == 2 and o != "no grasp":
+            worse = max(g["energy"] for g in result["grasps"])
+            category = result_file.parent.name.rsplit("_", 1)[0]
+            side = f"pair {category} " + (f"below {PAIR_ENERGY:g}" if worse < PAIR_ENERGY else f"at or above {PAIR_ENERGY:g}")
             counts[method][side] += 1
             counts[method][side + ": lifted"] += o == "lifted and held"
         if o == "arm stopped short":
@@ -103,6 +114,12 @@ def main(argv: list[str] | None = None) -> int:
         if sides:
             print(f"{m}, lifted by the larger pad patch: " +
                   "; ".join(f"{k[len('patch '):]}: {c[k + ': lifted']} of {c[k]}" for k in sides))
+    for m, c in counts.items():
+        pairs = sorted(k for k in c if k.startswith("pair ") and not k.endswith("lifted"))
+        if pairs:
+            print(f"{m}, lifted by the pair's higher energy E(H,0,P):")
+            for k in pairs:
+                print(f"  {k[len('pair '):]}: {c[k + ': lifted']} of {c[k]}")
     for m, b in blockers.items():
         print(f"{m}: arms stopped short touched " + ", ".join(f"{k} ({v})" for k, v in b.most_common()))
     return 0

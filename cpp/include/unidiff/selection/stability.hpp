@@ -18,6 +18,11 @@ namespace unidiff {
 
 struct StabilityConfig {
   double normal_radius = 0.01;       ///< m; neighbourhood of the surface normals of P
+  /// m; P's normals are estimated on the observed object points down-sampled
+  /// to this voxel, not on P itself: P's voxel grows with the object (about
+  /// 8 mm on a laptop), and a 10 mm neighbourhood in such a cloud holds a row
+  /// of points or two, whose PCA normal points anywhere across them.
+  double normal_voxel = 0.002;
   ForceClosureConfig force_closure;  ///< friction, cone edges and the epsilon threshold
   PadContactConfig contacts{0.003, 4, true};  ///< normals of the observed P are sign-ambiguous at silhouettes
 };

@@ -31,9 +31,13 @@ class SurfacePoints {
 };
 
 /// An observed cloud as a surface (runtime force closure): each normal by
-/// PCA over the points within `radius` m (PCL), oriented towards
-/// `viewpoint`, the camera, since every surface one view sees faces it;
-/// labels -1. Points with fewer than 3 neighbours are dropped.
-SurfacePoints estimateSurface(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& viewpoint, double radius);
+/// PCA over the points of `search_surface` (default: `points` themselves)
+/// within `radius` m (PCL), oriented towards `viewpoint`, the camera, since
+/// every surface one view sees faces it; labels -1. Points with fewer than 3
+/// neighbours are dropped. A down-sampled cloud should take its normals from
+/// a denser one: at a voxel near the radius the neighbourhood is a row of
+/// points or two, whose PCA normal points anywhere across them.
+SurfacePoints estimateSurface(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& viewpoint, double radius,
+                              const std::vector<Eigen::Vector3d>* search_surface = nullptr);
 
 }  // namespace unidiff
