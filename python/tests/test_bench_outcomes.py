@@ -51,3 +51,18 @@ def test_part_guided_lifts_are_tallied_by_the_chosen_grasps_pad_patch(tmp_path):
     assert (c["patch >= 3 cm^2"], c["patch >= 3 cm^2: lifted"]) == (2, 1)
     assert (c["patch < 3 cm^2"], c["patch < 3 cm^2: lifted"]) == (1, 0)
     assert c["lifted and held"] == 2 and c["slipped"] == 2
+
+
+def test_dual_arm_pairs_are_tallied_by_their_higher_energy_per_category(tmp_path):
+    for scene, energies, success in [("pot_000", (-4.5, -4.2), True), ("pot_001", (-4.5, -3.9), False),
+                                     ("laptop_000", (-3.0, -3.5), True), ("laptop_001", (-4.1, -4.3), False)]:
+        d = tmp_path / scene
+        d.mkdir()
+        result = {"status": "ok", "grasps": [{"energy": e} for e in energies]}
+        (d / "result_part-guided.json").write_text(json.dumps(result))
+        (d / "result_part-guided_sim.json").write_text(json.dumps(_sim(success=success)))
+    c = tally([tmp_path])[0]["part-guided"]
+    assert (c["pair pot below -4"], c["pair pot below -4: lifted"]) == (1, 1)
+    assert (c["pair pot at or above -4"], c["pair pot at or above -4: lifted"]) == (1, 0)
+    assert (c["pair laptop at or above -4"], c["pair laptop at or above -4: lifted"]) == (1, 1)
+    assert (c["pair laptop below -4"], c["pair laptop below -4: lifted"]) == (1, 0)
