@@ -79,17 +79,19 @@ def tally(keeps: list[Path], methods: list[str] | None = None) -> tuple[dict[str
         result = json.loads(result_file.read_text())
         o = outcome(result, sim)
         counts[method][o] += 1
-        patch = result.get("selection", {}).get("patch_area_m2")
-        if patch is not None and o != "no grasp":
-            side = f"patch >= {PATCH_M2 * 1e4:g} cm^2" if patch >= PATCH_M2 else f"patch < {PATCH_M2 * 1e4:g} cm^2"
+
+        def executed_on(side: str) -> None:  # one more executed trial on that side, and whether it lifted
             counts[method][side] += 1
             counts[method][side + ": lifted"] += o == "lifted and held"
+
+        patch = result.get("selection", {}).get("patch_area_m2")
+        if patch is not None and o != "no grasp":
+            executed_on(f"patch >= {PATCH_M2 * 1e4:g} cm^2" if patch >= PATCH_M2 else f"patch < {PATCH_M2 * 1e4:g} cm^2")
         if len(result.get("grasps", [])) == 2 and o != "no grasp":
             worse = max(g["energy"] for g in result["grasps"])
             category = result_file.parent.name.rsplit("_", 1)[0]
-            side = f"pair {category} " + (f"below {PAIR_ENERGY:g}" if worse < PAIR_ENERGY else f"at or above {PAIR_ENERGY:g}")
-            counts[method][side] += 1
-            counts[method][side + ": lifted"] += o == "lifted and held"
+            executed_on(f"pair {category} " +
+                        (f"below {PAIR_ENERGY:g}" if worse < PAIR_ENERGY else f"at or above {PAIR_ENERGY:g}"))
         if o == "arm stopped short":
             touched = [c for c in sim.get("approach_contacts", []) if "target" not in c] or ["the target only"]
             blockers[method].update(touched)
