@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -84,13 +85,27 @@ TEST_F(Cli, TaskRunsGroundingThenDiffusionAndSelection) {
   EXPECT_EQ(samples["type"], "unidiffgrasp.samples");
   ASSERT_EQ(samples["samples"].size(), 128u);
   int on_part = 0;
+  std::map<std::string, int> fates;  // how far each sample got: the funnel's counts, sample by sample
   for (const Json& sample : samples["samples"]) {
     const Eigen::Matrix4d T = requireMatrix4(sample, "T_base_grasp", "samples.json");
     EXPECT_LT((T.topLeftCorner<3, 3>().transpose() * T.topLeftCorner<3, 3>() - Eigen::Matrix3d::Identity()).norm(), 1e-6);
     EXPECT_TRUE(std::isfinite(sample["energy"].get<double>()));
     on_part += sample["on_part"].get<bool>();
+    ++fates[sample["fate"].get<std::string>()];
+    if (sample["fate"] == "unreachable") {
+      EXPECT_FALSE(sample["why"].get<std::string>().empty());
+    }
   }
   EXPECT_EQ(on_part, res["candidates"]["on_part"].get<int>());
+  const Json& n = res["candidates"];
+  EXPECT_EQ(fates["off_target"], 128 - n["on_part"].get<int>());
+  EXPECT_EQ(fates["nothing_to_squeeze"], n["on_part"].get<int>() - n["on_part_squeezed"].get<int>());
+  EXPECT_EQ(fates["collides"] + fates["collides_on_approach"],
+            n["on_part_squeezed"].get<int>() - n["collision_free"].get<int>());
+  EXPECT_EQ(fates["chosen"], n["chosen"].get<int>());
+  EXPECT_EQ(fates["unreachable"], n["ik_tried"].get<int>() - n["chosen"].get<int>());
+  EXPECT_EQ(fates["ik_not_tried"], n["collision_free"].get<int>() - n["ik_tried"].get<int>());
+  EXPECT_EQ(fates.count("above_energy_threshold") + fates.count("reachable"), 0u);  // dual-arm stages
   ASSERT_TRUE(std::filesystem::exists(dir / "grippers.ply"));
   if (!res["grasps"].empty()) {
     EXPECT_EQ(readSceneCloud(dir / "grippers.ply").cloud.size(), 56u);  // 7 boxes x 8 corners

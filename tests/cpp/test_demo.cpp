@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <map>
+#include <string>
+#include <utility>
 
 #include "support/support.hpp"
 #include "unidiff/collision/gripper_collision_model.hpp"
@@ -105,8 +108,22 @@ TEST(Demo, TheDesignCardsTwoFlagsFindTheHandleWithTheRigCamera) {
 TEST(Demo, ThePotGetsOneArmOnEachHandleLeftOnTheLeft) {
   const DemoScene pot("pot");
   TempDir out;
-  const Json res = plan(pot, out, {"--task", (pot.dir() / "task.json").string()});
+  const Json res = plan(pot, out,
+                        {"--task", (pot.dir() / "task.json").string(), "--samples-json", (out / "samples.json").string()});
   ASSERT_EQ(res.at("grasps").size(), 2u);
+  // Each region's samples say how far they got: the result's funnel counts, sample by sample.
+  std::map<std::pair<int, std::string>, int> fates;
+  const Json samples = readJsonFile(out / "samples.json");
+  for (const Json& s : samples.at("samples")) ++fates[{s.at("region").get<int>(), s.at("fate").get<std::string>()}];
+  const Json& n = res.at("candidates");
+  for (int region = 0; region < 2; ++region) {
+    const std::string side = region == 0 ? "left." : "right.";
+    auto count = [&](const char* fate) { return fates[{region, fate}]; };
+    EXPECT_EQ(count("chosen"), 1);
+    EXPECT_EQ(count("reachable") + count("chosen"), n.at(side + "reachable").get<int>());
+    EXPECT_EQ(count("above_energy_threshold"), n.at(side + "squeezed").get<int>() - n.at(side + "energy_ok").get<int>());
+    EXPECT_EQ(count("unreachable"), n.at(side + "ik_tried").get<int>() - n.at(side + "reachable").get<int>());
+  }
   const char* wanted[2] = {"handle_left", "handle_right"};
   for (int k = 0; k < 2; ++k) {
     const Json& g = res.at("grasps")[k];

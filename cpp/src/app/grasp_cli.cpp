@@ -104,9 +104,16 @@ Json countsToJson(const std::map<std::string, long long>& counts) {
 
 Json samplesToJson(const std::vector<SampledGrasp>& samples) {
   Json list = Json::array();
-  for (const SampledGrasp& s : samples)
-    list.push_back({{"T_base_grasp", matrix4ToJson(s.T_base_grasp.matrix())}, {"energy", s.energy}, {"on_part", s.on_part}});
-  return {{"type", "unidiffgrasp.samples"}, {"version", 1}, {"samples", list}};
+  for (const SampledGrasp& s : samples) {
+    Json j = {{"T_base_grasp", matrix4ToJson(s.T_base_grasp.matrix())},
+              {"energy", s.energy},
+              {"on_part", s.on_part},
+              {"region", s.region},
+              {"fate", toString(s.fate.fate)}};
+    if (!s.fate.why.empty()) j["why"] = s.fate.why;
+    list.push_back(std::move(j));
+  }
+  return {{"type", "unidiffgrasp.samples"}, {"version", 2}, {"samples", list}};
 }
 
 void renderPlan(const std::filesystem::path& file, const SceneScan& scan, const Camera& camera, const GroundedScene& g,

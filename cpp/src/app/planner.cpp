@@ -200,11 +200,23 @@ GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vect
     a.on_part = landsOnPart(energy_.centre(s.poses[i]), P.points(), Pt.points(), static_cast<float>(info.scale_m),
                             cfg.part_hit);
     out.on_part += a.on_part;
-    if (on_target_only && !a.on_part) continue;
-    if (!squeezes(gripper(), object, a.T_base_grasp, cfg.selection.min_squeeze)) continue;
-    out.candidates.push_back({a.T_base_grasp, a.energy, guided ? s.energy_part[i] : 0.0});
+    if (on_target_only && !a.on_part) {
+      a.fate.fate = Fate::OffTarget;
+      continue;
+    }
+    if (!squeezes(gripper(), object, a.T_base_grasp, cfg.selection.min_squeeze)) {
+      a.fate.fate = Fate::NothingToSqueeze;
+      continue;
+    }
+    Candidate c{a.T_base_grasp, a.energy, guided ? s.energy_part[i] : 0.0};
+    c.sample = i;
+    out.candidates.push_back(c);
   }
   return out;
+}
+
+void GraspPlanner::Sampled::noteFates(const std::vector<CandidateFate>& fates) {
+  for (std::size_t i = 0; i < candidates.size() && i < fates.size(); ++i) all[candidates[i].sample].fate = fates[i];
 }
 
 std::optional<CollisionGuard> GraspPlanner::collisionGuard(const GroundedScene& g,
@@ -294,6 +306,7 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   r.candidates.emplace_back("collision_free", sel.collision_free);
   r.candidates.emplace_back("ik_tried", sel.ik_tried);
   r.candidates.emplace_back("chosen", sel.chosen ? 1 : 0);
+  s.noteFates(sel.fates);
   if (samples) *samples = std::move(s.all);
   if (!sel.chosen) {
     r.status = ResultStatus::NoGrasp;
@@ -371,6 +384,9 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   r.candidates.emplace_back("pairs_arms_meet", sel.pairs.arms_meet);
   r.candidates.emplace_back("pairs_collision_free", sel.pairs.collision_free);
   r.candidates.emplace_back("chosen", sel.pair ? 1 : 0);
+  left.noteFates(sel.left.fates);
+  right.noteFates(sel.right.fates);
+  for (SampledGrasp& a : right.all) a.region = 1;
   if (samples) {
     *samples = std::move(left.all);
     samples->insert(samples->end(), right.all.begin(), right.all.end());

@@ -21,6 +21,7 @@ Kept pruneArm(Arm arm, const std::vector<Candidate>& candidates, const CloudColl
               const ArmCollider* arm_links) {
   Kept kept;
   ArmFunnel& funnel = kept.funnel;
+  funnel.fates.assign(candidates.size(), {Fate::AboveEnergy, {}});
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < candidates.size(); ++i)
     if (candidates[i].energy < cfg.max_energy && candidates[i].energy_part < cfg.max_energy) order.push_back(i);
@@ -30,14 +31,22 @@ Kept pruneArm(Arm arm, const std::vector<Candidate>& candidates, const CloudColl
   const double open = scene.model().gripper().widthMax();
   KinematicsWorkspace ws(robot);
   for (std::size_t i : order) {
-    if (scene.collidesOnApproach(candidates[i].T_base_grasp, open, pregrasp_distance, scene.config().approach_step))
+    CandidateFate& f = funnel.fates[i];
+    if (scene.collidesOnApproach(candidates[i].T_base_grasp, open, pregrasp_distance, scene.config().approach_step)) {
+      f.fate = scene.collides(candidates[i].T_base_grasp, open) ? Fate::Collides : Fate::CollidesOnApproach;
       continue;
+    }
     ++funnel.collision_free;
+    f.fate = Fate::NotTried;
     if (static_cast<int>(kept.index.size()) >= cfg.pair_candidates || funnel.ik_tried >= cfg.max_ik_candidates) continue;
     ++funnel.ik_tried;
-    if (auto sol = reachWithArm(robot, ws, arm, candidates[i].T_base_grasp, pregrasp_distance, selection, arm_links)) {
+    if (auto sol = reachWithArm(robot, ws, arm, candidates[i].T_base_grasp, pregrasp_distance, selection, arm_links,
+                                &f.why)) {
+      f = {Fate::Reachable, {}};
       kept.index.push_back(i);
       kept.solution.push_back(*sol);
+    } else {
+      f.fate = Fate::Unreachable;
     }
   }
   funnel.reachable = static_cast<long>(kept.index.size());
@@ -163,6 +172,8 @@ DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::ve
                                                 characteristic_length, stability.force_closure);
     out.pair = DualArmPair{kept[0].index[choice->left], kept[1].index[choice->right], kept[0].solution[choice->left],
                            kept[1].solution[choice->right], epsilon, choice->distance};
+    out.left.fates[out.pair->left].fate = Fate::Chosen;
+    out.right.fates[out.pair->right].fate = Fate::Chosen;
   }
   return out;
 }

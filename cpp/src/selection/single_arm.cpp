@@ -12,17 +12,34 @@
 
 namespace unidiff {
 
+const char* toString(Fate f) {
+  switch (f) {
+    case Fate::OffTarget: return "off_target";
+    case Fate::NothingToSqueeze: return "nothing_to_squeeze";
+    case Fate::AboveEnergy: return "above_energy_threshold";
+    case Fate::Collides: return "collides";
+    case Fate::CollidesOnApproach: return "collides_on_approach";
+    case Fate::NotTried: return "ik_not_tried";
+    case Fate::Unreachable: return "unreachable";
+    case Fate::Reachable: return "reachable";
+    case Fate::Chosen: return "chosen";
+  }
+  return "?";
+}
+
 std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorkspace& ws, Arm arm,
                                         const Isometry3& T_base_grasp, double pregrasp_distance,
-                                        const SelectionConfig& cfg, const ArmCollider* arm_links) {
+                                        const SelectionConfig& cfg, const ArmCollider* arm_links, std::string* why) {
   const Isometry3 T_pre = T_base_grasp * Isometry3(Eigen::Translation3d(0, 0, -pregrasp_distance));
   IkConfig seeded_only = cfg.ik;
   seeded_only.max_restarts = 0;
+  bool solved_one = false;  // some order solved its first end
   // One end solved with restarts, the other with the single attempt seeded
   // there: both on one IK branch, or nullopt.
   auto pair = [&](const Isometry3& T_first, const Isometry3& T_second) -> std::optional<std::pair<ArmJoints, ArmJoints>> {
     const IkResult first = solveIk(robot, ws, arm, T_first, cfg.ik);
     if (!first.solved()) return std::nullopt;
+    solved_one = true;
     const IkResult second = solveIk(robot, ws, arm, T_second, seeded_only, &first.q);
     if (!second.solved() || (second.q - first.q).cwiseAbs().maxCoeff() > cfg.max_approach_joint_move) return std::nullopt;
     return std::make_pair(first.q, second.q);
@@ -34,25 +51,35 @@ std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorks
   } else if (const auto pg = pair(T_pre, T_base_grasp)) {  // the grasp's branch did not reach back: start at the pre-grasp
     std::tie(path.pregrasp, path.grasp) = *pg;
   } else {
+    if (why) *why = solved_one ? "pre-grasp on another IK branch" : "no IK";
     return std::nullopt;
   }
   path.via = solveVia(robot, ws, arm, T_pre, path.pregrasp, cfg.approach, cfg.ik);
   if (arm_links) {
-    const bool clear = walkPath(path, cfg.approach, [&](const ArmJoints& q, bool final_leg) {
-      return !arm_links->hit(arm, q, final_leg);
+    std::optional<std::string> hit;
+    walkPath(path, cfg.approach, [&](const ArmJoints& q, bool final_leg) {
+      hit = arm_links->hit(arm, q, final_leg);
+      return !hit;
     });
-    if (!clear) return std::nullopt;
+    if (hit) {
+      if (why) *why = "path: " + *hit;
+      return std::nullopt;
+    }
   }
   const double margin = std::min(jointLimitMargin(robot, arm, path.grasp), jointLimitMargin(robot, arm, path.pregrasp));
   return ArmSolution{arm, path.pregrasp, path.grasp, path.via ? *path.via : path.pregrasp, margin};
 }
 
 std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspace& ws, const Isometry3& T_base_grasp,
-                                      double pregrasp_distance, const SelectionConfig& cfg, const ArmCollider* arm_links) {
+                                      double pregrasp_distance, const SelectionConfig& cfg, const ArmCollider* arm_links,
+                                      std::string* why) {
   std::optional<ArmSolution> best;
+  if (why) why->clear();
   for (Arm arm : {Arm::Left, Arm::Right}) {
-    const auto sol = reachWithArm(robot, ws, arm, T_base_grasp, pregrasp_distance, cfg, arm_links);
+    std::string arm_why;
+    const auto sol = reachWithArm(robot, ws, arm, T_base_grasp, pregrasp_distance, cfg, arm_links, why ? &arm_why : nullptr);
     if (sol && (!best || sol->margin > best->margin)) best = sol;
+    if (!sol && why) *why += std::string(why->empty() ? "" : "; ") + armName(arm) + ": " + arm_why;
   }
   return best;
 }
@@ -73,22 +100,30 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
                                    const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg,
                                    const ArmCollider* arm_links) {
   SingleArmSelection out;
+  out.fates.resize(candidates.size());
   const std::vector<std::size_t> order = selectionOrder(candidates, cfg);
   const double open = scene.model().gripper().widthMax();
   std::vector<std::size_t> clear;
-  for (std::size_t i : order)
-    if (!scene.collidesOnApproach(candidates[i].T_base_grasp, open, pregrasp_distance, scene.config().approach_step))
+  for (std::size_t i : order) {
+    if (scene.collidesOnApproach(candidates[i].T_base_grasp, open, pregrasp_distance, scene.config().approach_step)) {
+      out.fates[i].fate = scene.collides(candidates[i].T_base_grasp, open) ? Fate::Collides : Fate::CollidesOnApproach;
+    } else {
       clear.push_back(i);
+    }
+  }
   out.collision_free = static_cast<long>(clear.size());
   KinematicsWorkspace ws(robot);
   for (std::size_t i : clear) {
     if (out.ik_tried >= cfg.max_ik_candidates) break;
     ++out.ik_tried;
-    if (auto sol = reachGrasp(robot, ws, candidates[i].T_base_grasp, pregrasp_distance, cfg, arm_links)) {
+    CandidateFate& f = out.fates[i];
+    if (auto sol = reachGrasp(robot, ws, candidates[i].T_base_grasp, pregrasp_distance, cfg, arm_links, &f.why)) {
+      f = {Fate::Chosen, {}};
       out.chosen = i;
       out.solution = sol;
       break;
     }
+    f.fate = Fate::Unreachable;
   }
   return out;
 }

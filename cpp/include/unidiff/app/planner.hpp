@@ -26,6 +26,8 @@ struct SampledGrasp {
   Isometry3 T_base_grasp = Isometry3::Identity();
   double energy = 0;     ///< E(H, 0, P)
   bool on_part = false;  ///< centre lands on Pt
+  int region = 0;        ///< dual-arm tasks: 0 the left region, 1 the right (one-arm tasks: 0)
+  CandidateFate fate;    ///< the first stage it failed, or how far it got
 };
 
 class GraspPlanner {
@@ -54,7 +56,9 @@ class GraspPlanner {
   /// (SupportPlaneGuard, cfg.diffusion.support).
   struct Sampled {
     std::vector<SampledGrasp> all;
-    std::vector<Candidate> candidates;
+    std::vector<Candidate> candidates;  ///< Candidate::sample indexes `all`
+    /// Writes each candidate's fate (the selection's, one per candidate) onto its sample.
+    void noteFates(const std::vector<CandidateFate>& fates);
     long on_part = 0;
     EnergyCloud target;  ///< the region's Pt as the energy reads it
   };

@@ -42,6 +42,7 @@ struct ArmFunnel {
   long collision_free = 0;  ///< of those, clear of the scene
   long ik_tried = 0;
   long reachable = 0;       ///< kept for pairing (at most pair_candidates)
+  std::vector<CandidateFate> fates;  ///< per candidate (Reachable: offered to the pair stage)
 };
 
 /// A grasp offered to the pair stage: its pose, its pads' contacts on the

@@ -102,6 +102,27 @@ struct SelectionConfig {
   }();
 };
 
+/// How far a sampled grasp got through the planner's stages, for
+/// `--samples-json` (a person asking why the good-looking samples were not
+/// chosen). In stage order; each fate is the first stage the sample failed.
+enum class Fate {
+  OffTarget,           ///< its centre does not land on its part or region
+  NothingToSqueeze,    ///< nothing observed lies between its pads (squeezes)
+  AboveEnergy,         ///< dual-arm: E(H,0,P) or E(H,0,Pt_i) not below delta
+  Collides,            ///< the open gripper hits the scene (cloud and shadow) at the grasp
+  CollidesOnApproach,  ///< ... or on its straight approach from the pre-grasp
+  NotTried,            ///< clear, but IK was not tried (enough were found, or the IK budget ran out)
+  Unreachable,         ///< no arm reaches it along a clear path (why says how)
+  Reachable,           ///< reached, not chosen (dual-arm: offered to the pair stage)
+  Chosen,
+};
+const char* toString(Fate f);
+
+struct CandidateFate {
+  Fate fate = Fate::NotTried;
+  std::string why;  ///< Unreachable: what stopped each arm tried, e.g. "left: path: left_lower_forearm against torso"
+};
+
 struct Candidate {
   Isometry3 T_base_grasp = Isometry3::Identity();
   double energy = 0;       ///< E(H, 0, P)
@@ -111,6 +132,7 @@ struct Candidate {
   double pads_hidden = 0;  ///< m; how deep its open pads lie behind the object as the camera saw it (padsHiddenDepth)
   /// m^2; the larger of its pads' first-touch patches (largestPatchArea), where that was measured
   double patch_area = std::numeric_limits<double>::infinity();
+  std::size_t sample = 0;  ///< index of the sample it came from (the planner's Sampled::all)
 };
 
 struct ArmSolution {
@@ -129,21 +151,26 @@ struct ArmSolution {
 /// a link of the arm meets the scene on the path neutral -> via -> pre-grasp
 /// -> grasp (ApproachPath; the hand and gripper base are left out on the
 /// last leg, where the gripper check at the grasp covers them).
+/// `why`, when given, says what failed: "no IK", "pre-grasp on another IK
+/// branch", or "path: " and ArmCollider::hit's answer.
 std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorkspace& ws, Arm arm,
                                         const Isometry3& T_base_grasp, double pregrasp_distance,
-                                        const SelectionConfig& cfg, const ArmCollider* arm_links = nullptr);
+                                        const SelectionConfig& cfg, const ArmCollider* arm_links = nullptr,
+                                        std::string* why = nullptr);
 
 /// The arm that reaches both the grasp and its pre-grasp with the larger
 /// joint-limit margin; nullopt when neither does.
+/// `why` as for reachWithArm, per arm ("left: ...; right: ...").
 std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspace& ws, const Isometry3& T_base_grasp,
                                       double pregrasp_distance, const SelectionConfig& cfg,
-                                      const ArmCollider* arm_links = nullptr);
+                                      const ArmCollider* arm_links = nullptr, std::string* why = nullptr);
 
 struct SingleArmSelection {
   std::optional<std::size_t> chosen;   ///< index into the candidates
   std::optional<ArmSolution> solution;
   long collision_free = 0;             ///< candidates whose open gripper is clear of the scene
   long ik_tried = 0;                   ///< candidates given to IK
+  std::vector<CandidateFate> fates;    ///< per candidate
 };
 
 /// The order selectSingleArm tries `candidates` in: fewest of the two risks
