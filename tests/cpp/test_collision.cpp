@@ -690,6 +690,9 @@ TEST(OcclusionShadow, FillsEachCameraRayBehindTheVisibleSurface) {
   EXPECT_TRUE(occlusionShadow(surface, camera, ShadowConfig{0.0, 0.003}).empty());
   EXPECT_THROW(ShadowConfig({0.01, 0.0}).validate(), InputError);
   EXPECT_THROW(ShadowConfig({-0.01, 0.003}).validate(), InputError);
+  ShadowConfig dual;
+  dual.depth_dual = std::nan("");
+  EXPECT_THROW(dual.validate(), InputError);
 }
 
 TEST(OcclusionShadow, APadInAHandlesUnseenUndersideCollidesOnlyWithTheShadow) {

@@ -341,7 +341,9 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   const bool baseline = cfg.method == GraspMethod::RandomRegions;
   const Regions regions = baseline ? randomFpsKnnRegions(g.object, cfg.dual.baseline_region_points, seed) : *g.regions;
   const std::vector<Eigen::Vector3d> object = finitePoints(g.object);
-  const Cloud shadow = occlusionShadow(object, camera.T_base_camera.translation(), cfg.shadow);
+  ShadowConfig shadow_cfg = cfg.shadow;
+  shadow_cfg.depth = cfg.shadow.depth_dual;
+  const Cloud shadow = occlusionShadow(object, camera.T_base_camera.translation(), shadow_cfg);
   const std::optional<CollisionGuard> guard = collisionGuard(g, object, shadow, norm, cfg, true);
   timer.mark("shadow");
   const CollisionGuard* guard_ptr = guard ? &*guard : nullptr;

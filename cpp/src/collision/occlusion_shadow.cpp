@@ -10,8 +10,11 @@ namespace unidiff {
 
 void ShadowConfig::validate() const {
   if (!(std::isfinite(depth) && depth >= 0)) throw InputError("ShadowConfig.depth", "must be a finite length >= 0 m");
+  if (!(std::isfinite(depth_dual) && depth_dual >= 0))
+    throw InputError("ShadowConfig.depth_dual", "must be a finite length >= 0 m");
   if (!(std::isfinite(step) && step >= 0)) throw InputError("ShadowConfig.step", "must be a finite length >= 0 m");
-  if (depth > 0 && !(step > 0)) throw InputError("ShadowConfig.step", "must be > 0 m when the shadow depth is");
+  if ((depth > 0 || depth_dual > 0) && !(step > 0))
+    throw InputError("ShadowConfig.step", "must be > 0 m when a shadow depth is");
 }
 
 pcl::PointCloud<pcl::PointXYZ> occlusionShadow(const std::vector<Eigen::Vector3d>& surface,

@@ -75,6 +75,7 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
        "m; candidates are checked at this spacing along their approach from the pre-grasp (0 = at the grasp only)");
   addc("dual-clearance", cfg.collision.dual_clearance, "m; the two grippers of a pair closer than this collide");
   addc("shadow-depth", cfg.shadow.depth, "m; the camera's shadow this far behind P counts as occupied (0 = off)");
+  addc("shadow-depth-dual", cfg.shadow.depth_dual, "m; the same for dual-arm tasks (thicker parts: slabs, rims)");
   addc("shadow-step", cfg.shadow.step, "m; spacing of the shadow points along each ray");
 
   auto adds = adder("selection", "Selection (reachability, part hit)");

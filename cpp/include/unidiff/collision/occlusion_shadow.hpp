@@ -18,6 +18,13 @@ namespace unidiff {
 struct ShadowConfig {
   double depth = 0.015;  ///< m behind each visible point (0 = no shadow): about a handle's thickness
   double step = 0.003;   ///< m between shadow points along a ray, and the voxel the surface is thinned to first
+  /// m; the same for dual-arm tasks, whose parts are thicker: slabs 16 to
+  /// 25 mm, basin walls and rims, pot handles. At 15 mm a pad planned into
+  /// the unseen underside of a keyboard, 20 to 45 mm behind what the camera
+  /// saw, passed the scene check: on the first 10 Table 2 scenes per
+  /// category, 35 mm took the pairs clear of the mesh from 0.65 to 0.93
+  /// (25 mm: 0.80) with GSR 0.42 both (README, "Planning a dual-arm pair").
+  double depth_dual = 0.035;
 
   /// Throws InputError naming the field when a value is negative, not finite,
   /// or the step is 0 while depth is not.
