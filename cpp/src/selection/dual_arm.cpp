@@ -28,12 +28,11 @@ Kept pruneArm(Arm arm, const std::vector<Candidate>& candidates, const CloudColl
   funnel.energy_ok = static_cast<long>(order.size());
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return candidates[a].energy < candidates[b].energy; });
-  const double open = scene.model().gripper().widthMax();
   KinematicsWorkspace ws(robot);
   for (std::size_t i : order) {
     CandidateFate& f = funnel.fates[i];
-    if (scene.collidesOnApproach(candidates[i].T_base_grasp, open, pregrasp_distance, scene.config().approach_step)) {
-      f.fate = scene.collides(candidates[i].T_base_grasp, open) ? Fate::Collides : Fate::CollidesOnApproach;
+    if (const auto hit = sceneCheck(scene, candidates[i].T_base_grasp, pregrasp_distance)) {
+      f.fate = *hit;
       continue;
     }
     ++funnel.collision_free;

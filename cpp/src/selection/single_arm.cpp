@@ -27,6 +27,12 @@ const char* toString(Fate f) {
   return "?";
 }
 
+std::optional<Fate> sceneCheck(const CloudCollider& scene, const Isometry3& T_base_grasp, double pregrasp_distance) {
+  const double open = scene.model().gripper().widthMax();
+  if (!scene.collidesOnApproach(T_base_grasp, open, pregrasp_distance, scene.config().approach_step)) return std::nullopt;
+  return scene.collides(T_base_grasp, open) ? Fate::Collides : Fate::CollidesOnApproach;
+}
+
 std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorkspace& ws, Arm arm,
                                         const Isometry3& T_base_grasp, double pregrasp_distance,
                                         const SelectionConfig& cfg, const ArmCollider* arm_links, std::string* why) {
@@ -101,12 +107,10 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
                                    const ArmCollider* arm_links) {
   SingleArmSelection out;
   out.fates.resize(candidates.size());
-  const std::vector<std::size_t> order = selectionOrder(candidates, cfg);
-  const double open = scene.model().gripper().widthMax();
   std::vector<std::size_t> clear;
-  for (std::size_t i : order) {
-    if (scene.collidesOnApproach(candidates[i].T_base_grasp, open, pregrasp_distance, scene.config().approach_step)) {
-      out.fates[i].fate = scene.collides(candidates[i].T_base_grasp, open) ? Fate::Collides : Fate::CollidesOnApproach;
+  for (std::size_t i : selectionOrder(candidates, cfg)) {
+    if (const auto hit = sceneCheck(scene, candidates[i].T_base_grasp, pregrasp_distance)) {
+      out.fates[i].fate = *hit;
     } else {
       clear.push_back(i);
     }

@@ -118,6 +118,12 @@ enum class Fate {
 };
 const char* toString(Fate f);
 
+/// Fate::Collides or Fate::CollidesOnApproach when the open gripper at
+/// `T_base_grasp` meets `scene` there or on its straight approach from the
+/// pre-grasp `pregrasp_distance` back (CloudCollider::collidesOnApproach);
+/// nullopt when it is clear.
+std::optional<Fate> sceneCheck(const CloudCollider& scene, const Isometry3& T_base_grasp, double pregrasp_distance);
+
 struct CandidateFate {
   Fate fate = Fate::NotTried;
   std::string why;  ///< Unreachable: what stopped each arm tried, e.g. "left: path: left_lower_forearm against torso"
