@@ -588,7 +588,9 @@ TEST(ArmCollider, ReachRejectsAGraspWhoseArmPathCrossesAnObstacle) {
   pcl::PointCloud<pcl::PointXYZ> cloud = tableTop();
   addBlob(cloud, (elbow.a + elbow.b) / 2, 30);
   const ArmCollider blocked(robot, cloud, cfg.arm_links);
-  EXPECT_FALSE(reachWithArm(robot, ws, Arm::Left, T, 0.10, cfg, &blocked));
+  std::string why;
+  EXPECT_FALSE(reachWithArm(robot, ws, Arm::Left, T, 0.10, cfg, &blocked, &why));
+  EXPECT_EQ(why.rfind("path to the via pose: left_", 0), 0u) << why;  // the leg, then the link
   EXPECT_TRUE(reachWithArm(robot, ws, Arm::Left, T, 0.10, cfg));  // without the check it still reaches
 }
 

@@ -18,20 +18,29 @@ std::optional<ArmJoints> solveVia(const RobotModel& robot, KinematicsWorkspace& 
   return r.q;
 }
 
+const char* toString(PathLeg leg) {
+  switch (leg) {
+    case PathLeg::ToVia: return "to the via pose";
+    case PathLeg::ToPregrasp: return "to the pre-grasp";
+    case PathLeg::Approach: return "approach";
+  }
+  return "?";
+}
+
 bool walkPath(const ApproachPath& path, const ApproachConfig& cfg,
-              const std::function<bool(const ArmJoints&, bool final_leg)>& visit) {
-  auto leg = [&](const ArmJoints& from, const ArmJoints& to, bool final_leg, bool include_start) {
+              const std::function<bool(const ArmJoints&, PathLeg leg)>& visit) {
+  auto walk = [&](const ArmJoints& from, const ArmJoints& to, PathLeg leg, bool include_start) {
     const double span = (to - from).cwiseAbs().maxCoeff();
     const int n = std::max(1, static_cast<int>(std::ceil(span / std::max(cfg.sample_step, 1e-6))));
     for (int i = include_start ? 0 : 1; i <= n; ++i) {
-      if (!visit(from + (static_cast<double>(i) / n) * (to - from), final_leg)) return false;
+      if (!visit(from + (static_cast<double>(i) / n) * (to - from), leg)) return false;
     }
     return true;
   };
   const ArmJoints& before_pre = path.via ? *path.via : path.start;
-  if (path.via && !leg(path.start, *path.via, false, true)) return false;
-  if (!leg(before_pre, path.pregrasp, false, !path.via)) return false;
-  return leg(path.pregrasp, path.grasp, true, false);
+  if (path.via && !walk(path.start, *path.via, PathLeg::ToVia, true)) return false;
+  if (!walk(before_pre, path.pregrasp, PathLeg::ToPregrasp, !path.via)) return false;
+  return walk(path.pregrasp, path.grasp, PathLeg::Approach, false);
 }
 
 }  // namespace unidiff

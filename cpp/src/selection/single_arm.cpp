@@ -63,12 +63,14 @@ std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorks
   path.via = solveVia(robot, ws, arm, T_pre, path.pregrasp, cfg.approach, cfg.ik);
   if (arm_links) {
     std::optional<std::string> hit;
-    walkPath(path, cfg.approach, [&](const ArmJoints& q, bool final_leg) {
-      hit = arm_links->hit(arm, q, final_leg);
+    PathLeg hit_leg = PathLeg::ToVia;
+    walkPath(path, cfg.approach, [&](const ArmJoints& q, PathLeg leg) {
+      hit = arm_links->hit(arm, q, leg == PathLeg::Approach);
+      hit_leg = leg;
       return !hit;
     });
     if (hit) {
-      if (why) *why = "path: " + *hit;
+      if (why) *why = std::string("path ") + toString(hit_leg) + ": " + *hit;
       return std::nullopt;
     }
   }

@@ -33,11 +33,14 @@ std::optional<ArmJoints> solveVia(const RobotModel& robot, KinematicsWorkspace& 
                                   const Isometry3& T_base_pregrasp, const ArmJoints& q_pregrasp,
                                   const ApproachConfig& cfg, const IkConfig& ik);
 
-/// Calls `visit(q, final_leg)` for configurations along the path, the legs'
-/// ends included and at most cfg.sample_step apart in every joint;
-/// `final_leg` is true on pre-grasp -> grasp. Stops early, returning false,
-/// when `visit` returns false; true otherwise.
+/// The legs of an ApproachPath, in the order they are moved.
+enum class PathLeg { ToVia, ToPregrasp, Approach };
+const char* toString(PathLeg leg);  ///< "to the via pose", "to the pre-grasp", "approach"
+
+/// Calls `visit(q, leg)` for configurations along the path, the legs' ends
+/// included and at most cfg.sample_step apart in every joint. Stops early,
+/// returning false, when `visit` returns false; true otherwise.
 bool walkPath(const ApproachPath& path, const ApproachConfig& cfg,
-              const std::function<bool(const ArmJoints&, bool final_leg)>& visit);
+              const std::function<bool(const ArmJoints&, PathLeg leg)>& visit);
 
 }  // namespace unidiff

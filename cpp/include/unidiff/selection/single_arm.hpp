@@ -158,7 +158,8 @@ struct ArmSolution {
 /// -> grasp (ApproachPath; the hand and gripper base are left out on the
 /// last leg, where the gripper check at the grasp covers them).
 /// `why`, when given, says what failed: "no IK", "pre-grasp on another IK
-/// branch", or "path: " and ArmCollider::hit's answer.
+/// branch", or "path " and the leg (toString(PathLeg)), then ": " and
+/// ArmCollider::hit's answer, e.g. "path to the via pose: gripper pad".
 std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorkspace& ws, Arm arm,
                                         const Isometry3& T_base_grasp, double pregrasp_distance,
                                         const SelectionConfig& cfg, const ArmCollider* arm_links = nullptr,
