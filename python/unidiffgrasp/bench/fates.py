@@ -19,6 +19,7 @@ import argparse
 import json
 import math
 import sys
+from statistics import median
 from collections import Counter, defaultdict
 from pathlib import Path
 
@@ -49,12 +50,6 @@ def tally(samples: list[dict]) -> dict:
                 arm, _, reason = part.partition(": ")
                 r["why"][reason if arm in ("left", "right") else part] += 1
     return out
-
-
-def median(v: list[float]) -> float:
-    v = sorted(v)
-    n = len(v)
-    return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
 
 
 def format_tally(t: dict) -> str:
