@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   app.add_option("--time-step", cfg.time_step, "s; the fixed physics step (the convergence study's knob)")
       ->capture_default_str()
       ->check(CLI::Range(1e-5, 0.1));
+  app.add_option("--lift-step", cfg.lift_step, "m between the lift's IK waypoints (0: one joint-space move)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.15));
   app.add_option("--solver-iterations", cfg.solver_iterations, "constraint solver iterations per step")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
@@ -79,6 +82,7 @@ int main(int argc, char** argv) {
         for (const std::string& c : o.approach_contacts) touching += (touching.empty() ? "" : ", ") + c;
         std::printf("  touching after the approach: %s\n", touching.c_str());
       }
+      std::printf("  lift: the grippers kept within %.1f mm of their vertical lines\n", 1e3 * o.lift_deviation);
       std::printf("  the target moved %.3f m before the fingers closed; other objects moved by up to %.3f m\n",
                   o.target_moved_in_approach, o.others_moved);
       std::printf("  target %.3f kg, %zu convex hulls; %.2f s simulated in %ld steps, %.2f s wall (%.2f s with set-up)\n",

@@ -1,15 +1,23 @@
-"""The convergence study's settings parse as steps and iterations."""
+"""The convergence study's settings parse as steps, iterations and, optionally, the lift's waypoint step."""
 import pytest
 
-from unidiffgrasp.bench.convergence import DEFAULT_SETTINGS, parse_settings
+from unidiffgrasp.bench.convergence import DEFAULT_SETTINGS, Setting, parse_settings
 
 
 def test_settings_are_exact_fractions_or_decimals_with_iterations():
-    assert parse_settings("1/500:100,0.001:50") == [("1/500", 0.002, 100), ("0.001", 0.001, 50)]
-    steps = [s for _, s, _ in parse_settings(DEFAULT_SETTINGS)]
+    assert parse_settings("1/500:100,0.001:50") == [Setting("1/500", 0.002, 100, None), Setting("0.001", 0.001, 50, None)]
+    steps = [s.time_step for s in parse_settings(DEFAULT_SETTINGS)]
     assert steps[0] == pytest.approx(1 / 240) and min(steps) == pytest.approx(1e-3)
 
 
-def test_a_setting_without_iterations_is_an_error():
+def test_a_lift_step_becomes_the_simulators_flag():
+    one_move, waypoints = parse_settings("1/500:100:0,1/500:100:0.01")
+    assert one_move.lift_step == 0.0 and waypoints.lift_step == 0.01
+    assert waypoints.flags()[-2:] == ("--lift-step", "0.01")
+    assert "--lift-step" not in parse_settings("1/500:100")[0].flags()
+
+
+@pytest.mark.parametrize("bad", ["1/500", "1/500:100:0:1"])
+def test_a_setting_without_iterations_or_with_extra_fields_is_an_error(bad):
     with pytest.raises(ValueError):
-        parse_settings("1/500")
+        parse_settings(bad)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "unidiff/bench/ik_benchmark.hpp"
+#include "unidiff/robot/cartesian_path.hpp"
 #include "unidiff/robot/inverse_kinematics.hpp"
 #include "unidiff/robot/kinematics.hpp"
 #include "unidiff/robot/robot_model.hpp"
@@ -297,4 +298,73 @@ TEST(ReachWithArm, PreGraspAndGraspLieOnOneIkBranch) {
               "was on another branch for %d\n", reached, n, worst_move, flipped_with_restarts);
   EXPECT_GE(reached, 0.8 * n);
   EXPECT_GE(flipped_with_restarts, 10);  // the case this guards against is common
+}
+
+TEST(CartesianPath, LiftsTheGripperStraightUpWhereOneJointSpaceMoveBows) {
+  const RobotModel model = RobotModel::loadDefault();
+  KinematicsWorkspace ws(model);
+  const IkConfig cfg = testConfig();
+  // The two grasps the planner chose on Table 2's laptop_000: pinches of the
+  // base's side edges, closing axes about 40 degrees off vertical.
+  const double kGrasps[2][12] = {{-0.343083, -0.589106, 0.731606, 0.750663,  //
+                                  -0.885111, 0.463494, -0.041851, 0.141287,  //
+                                  -0.314441, -0.661911, -0.680441, -0.081715},
+                                 {-0.976153, -0.054741, 0.210067, 0.606160,  //
+                                  0.049634, 0.885770, 0.461464, -0.216544,   //
+                                  -0.211332, 0.460886, -0.861930, -0.076676}};
+  for (const Arm arm : kArms) {
+    const double* g = kGrasps[arm == Arm::Left ? 0 : 1];
+    Eigen::Matrix3d R;
+    R << g[0], g[1], g[2], g[4], g[5], g[6], g[8], g[9], g[10];
+    Isometry3 T = Isometry3::Identity();
+    T.linear() = Eigen::Quaterniond(R).normalized().toRotationMatrix();
+    T.translation() = Eigen::Vector3d(g[3], g[7], g[11]);
+    const IkResult at_grasp = solveIk(model, ws, arm, T, cfg);
+    ASSERT_TRUE(at_grasp.solved()) << armName(arm);
+    const Eigen::Vector3d up(0, 0, 0.15);
+
+    const CartesianPath path = cartesianPath(model, ws, arm, T, at_grasp.q, up, 0.01, cfg);
+    EXPECT_TRUE(path.solved) << armName(arm);
+    ASSERT_EQ(path.waypoints.size(), 16u);
+    EXPECT_EQ(path.waypoints.front(), at_grasp.q);
+    const Isometry3 top = forwardKinematics(model, ws, arm, path.waypoints.back());
+    EXPECT_LT((top.translation() - (T.translation() + up)).norm(), cfg.position_tolerance);
+    EXPECT_LT(rotationAngle(top.linear(), T.linear()), cfg.orientation_tolerance);
+    const double straight = deviationFromLine(model, ws, arm, path.waypoints, T.translation(), T.translation() + up);
+    EXPECT_LT(straight, 0.001) << armName(arm);
+
+    // The same ends in one joint-space move: the gripper leaves the line.
+    const std::vector<ArmJoints> one_move = {path.waypoints.front(), path.waypoints.back()};
+    const double bowed = deviationFromLine(model, ws, arm, one_move, T.translation(), T.translation() + up);
+    EXPECT_GT(bowed, 3 * straight) << armName(arm);
+    std::printf("%s arm: %.2f mm off the line on IK waypoints 1 cm apart, %.2f mm in one joint-space move\n",
+                armName(arm), 1e3 * straight, 1e3 * bowed);
+  }
+}
+
+TEST(CartesianPath, WaypointsAreFollowedWithAContinuousRate) {
+  const std::vector<ArmJoints> w = {ArmJoints::Zero(), ArmJoints::Constant(1.0), ArmJoints::Constant(3.0)};
+  EXPECT_EQ(alongWaypoints(w, 0.0).first, w[0]);
+  EXPECT_NEAR((alongWaypoints(w, 0.5).first - w[1]).norm(), 0, 1e-12);  // through every waypoint
+  EXPECT_NEAR((alongWaypoints(w, 1.0).first - w[2]).norm(), 0, 1e-12);
+  EXPECT_NEAR((alongWaypoints(w, 1.5).first - w[2]).norm(), 0, 1e-12);  // clamped
+  // Catmull-Rom: the rate at the middle waypoint is (3 - 0) / 2 per segment, 2 segments per unit s, from both sides.
+  EXPECT_NEAR(alongWaypoints(w, 0.5 - 1e-9).second[0], 3.0, 1e-6);
+  EXPECT_NEAR(alongWaypoints(w, 0.5 + 1e-9).second[0], 3.0, 1e-6);
+  EXPECT_NEAR(alongWaypoints(w, 0.25).first[2], 0.4375, 1e-12);
+  // The rate is the derivative of the position.
+  for (const double s : {0.1, 0.3, 0.6, 0.9}) {
+    const double h = 1e-6;
+    const ArmJoints numeric = (alongWaypoints(w, s + h).first - alongWaypoints(w, s - h).first) / (2 * h);
+    EXPECT_NEAR((numeric - alongWaypoints(w, s).second).norm(), 0, 1e-5) << s;
+  }
+  // Two waypoints: the straight line in joint space.
+  const std::vector<ArmJoints> two = {ArmJoints::Zero(), ArmJoints::Constant(2.0)};
+  EXPECT_EQ(alongWaypoints(two, 0.25).first, ArmJoints::Constant(0.5));
+  EXPECT_EQ(alongWaypoints(two, 0.7).second, ArmJoints::Constant(2.0));
+  const RobotModel model = RobotModel::loadDefault();
+  KinematicsWorkspace ws(model);
+  EXPECT_THROW(cartesianPath(model, ws, Arm::Left, Isometry3::Identity(), ArmJoints::Zero(), Eigen::Vector3d::UnitZ(), 0.0,
+                             IkConfig()),
+               std::invalid_argument);
 }

@@ -249,6 +249,7 @@ TEST(SimExecution, HandleGraspLiftsTheBoxMug) {
   EXPECT_GT(out.contacts[0].neg_y, 0);
   EXPECT_TRUE(out.lost_in.empty()) << out.lost_in;
   EXPECT_TRUE(out.lift_ik_solved);
+  EXPECT_LT(out.lift_deviation, 0.001);  // straight up, on IK waypoints
   EXPECT_TRUE(out.via_ik_solved);
   EXPECT_TRUE(out.approach_contacts.empty()) << toJson(out).dump();  // nothing but air around the open gripper
   // settle, via, pre-grasp, approach, close, lift, hold

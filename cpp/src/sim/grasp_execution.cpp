@@ -6,6 +6,7 @@
 
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 
+#include "unidiff/robot/cartesian_path.hpp"
 #include "unidiff/robot/inverse_kinematics.hpp"
 #include "unidiff/robot/kinematics.hpp"
 
@@ -21,8 +22,10 @@ std::pair<double, double> minimumJerk(double t, double T) {
   return {s, ds};
 }
 
+/// An arm's joints over a phase: a smooth curve through evenly timed waypoints (alongWaypoints; two for a
+/// joint-space move).
 struct ArmMove {
-  ArmJoints from, to;
+  std::vector<ArmJoints> points;
 };
 
 }  // namespace
@@ -40,6 +43,7 @@ Json toJson(const SimOutcome& o) {
           {"approach_joint_error", o.approach_joint_error},
           {"approach_contacts", o.approach_contacts},
           {"lift_ik_solved", o.lift_ik_solved},
+          {"lift_deviation", o.lift_deviation},
           {"via_ik_solved", o.via_ik_solved},
           {"others_moved", o.others_moved},
           {"target_moved_in_approach", o.target_moved_in_approach},
@@ -117,8 +121,8 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
       const auto [s, ds] = minimumJerk(t, duration);
       for (std::size_t k = 0; k < plan.grasps.size(); ++k) {
         const Arm arm = plan.grasps[k].arm;
-        const ArmJoints delta = moves[k].to - moves[k].from;
-        baxter_->setArmTarget(arm, moves[k].from + s * delta, ds * delta);
+        const auto [q, dq_ds] = alongWaypoints(moves[k].points, s);
+        baxter_->setArmTarget(arm, q, ds * dq_ds);
         const auto [w, w_rate] = width(k, t);
         baxter_->setGripperTarget(arm, w, w_rate);
       }
@@ -165,10 +169,10 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
       if (solved) via = q;
       out.via_ik_solved = out.via_ik_solved && solved;
     }
-    to_via.push_back({start, via});
-    to_pregrasp.push_back({via, g.pregrasp});
-    approach.push_back({g.pregrasp, g.grasp});
-    hold_still.push_back({g.grasp, g.grasp});
+    to_via.push_back({{start, via}});
+    to_pregrasp.push_back({{via, g.pregrasp}});
+    approach.push_back({{g.pregrasp, g.grasp}});
+    hold_still.push_back({{g.grasp, g.grasp}});
   }
   if (via_phase) phase("via", cfg.via_duration, to_via, openAt, false);
   phase("pregrasp", cfg.pregrasp_duration, to_pregrasp, openAt, false);
@@ -191,13 +195,24 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
         false);
   if (!holding()) out.lost_in = "close";
 
-  // ---- lift: the grasp frame raised along base z, seeded with the grasp joints
+  // ---- lift: the grasp frame raised along base z on a straight line (IK waypoints
+  // lift_step apart, seeded with the grasp joints), or in one joint-space move
   std::vector<ArmMove> lift, held;
   out.lift_ik_solved = true;
   for (const ArmGrasp& g : plan.grasps) {
-    const ArmJoints q = raised(g, g.T_base_grasp, cfg.lift_height, g.grasp, out.lift_ik_solved);
-    lift.push_back({g.grasp, q});
-    held.push_back({q, q});
+    const Eigen::Vector3d up(0, 0, cfg.lift_height);
+    std::vector<ArmJoints> points;
+    if (cfg.lift_step > 0) {
+      CartesianPath path = cartesianPath(robot_, ws, g.arm, g.T_base_grasp, g.grasp, up, cfg.lift_step, ik);
+      out.lift_ik_solved = out.lift_ik_solved && path.solved;
+      points = std::move(path.waypoints);
+    } else {
+      points = {g.grasp, raised(g, g.T_base_grasp, cfg.lift_height, g.grasp, out.lift_ik_solved)};
+    }
+    const Eigen::Vector3d from = g.T_base_grasp.translation();
+    out.lift_deviation = std::max(out.lift_deviation, deviationFromLine(robot_, ws, g.arm, points, from, from + up));
+    held.push_back({{points.back(), points.back()}});
+    lift.push_back({std::move(points)});
   }
   phase("lift", cfg.lift_duration, lift, closed, true);
   phase("hold", cfg.hold_duration, held, closed, true);

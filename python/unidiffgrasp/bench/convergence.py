@@ -1,14 +1,15 @@
 """Whether the simulated outcomes have converged: the kept plans of a benchmark run executed again
-with other physics steps and solver iterations.
+with other physics steps, solver iterations and lift waypoints.
 
 A grasp that rigid-body mechanics holds must not slip out of the pads
 because the contact solver has not converged, nor should a finer step
 make a bad grasp hold. This re-executes every ``result_<method>.json``
 (status ok) of a ``--keep`` folder with ``unidiff_sim --time-step T
---solver-iterations K`` for each setting and prints how many lifted, per
-method. The plans are the same in every row; only the simulation differs.
+--solver-iterations K [--lift-step L]`` for each setting and prints how
+many lifted, per method (and per category with ``--per-category``). The
+plans are the same in every row; only the simulation differs.
 
-    python -m unidiffgrasp.bench.convergence KEEP_DIR [--settings 1/240:50,1/500:100] [--methods part-guided]
+    python -m unidiffgrasp.bench.convergence KEEP_DIR [--settings 1/240:50,1/500:100:0] [--methods part-guided]
 """
 
 from __future__ import annotations
@@ -21,31 +22,46 @@ from collections import Counter
 from concurrent.futures import ThreadPoolExecutor
 from fractions import Fraction
 from pathlib import Path
+from typing import NamedTuple
 
 from .single_arm import simulate
 
 DEFAULT_SETTINGS = "1/240:50,1/240:100,1/500:100,1/500:200,1/1000:100"
 
 
-def parse_settings(text: str) -> list[tuple[str, float, int]]:
-    """'1/500:100,0.001:50' -> [('1/500', 0.002, 100), ('0.001', 0.001, 50)]."""
+class Setting(NamedTuple):
+    label: str                 # the step as written
+    time_step: float
+    iterations: int
+    lift_step: float | None    # m between the lift's IK waypoints; None: the simulator's default
+
+    def flags(self) -> tuple[str, ...]:
+        lift = () if self.lift_step is None else ("--lift-step", repr(self.lift_step))
+        return ("--time-step", repr(self.time_step), "--solver-iterations", str(self.iterations), *lift)
+
+
+def parse_settings(text: str) -> list[Setting]:
+    """'1/500:100,0.001:50:0' -> [Setting('1/500', 0.002, 100, None), Setting('0.001', 0.001, 50, 0.0)]."""
     out = []
     for item in text.split(","):
-        step, iterations = item.split(":")
-        out.append((step, float(Fraction(step)), int(iterations)))
+        step, iterations, *lift = item.split(":")
+        if len(lift) > 1:
+            raise ValueError(f"setting {item!r}: STEP:ITERATIONS[:LIFT_STEP]")
+        out.append(Setting(step, float(Fraction(step)), int(iterations), float(lift[0]) if lift else None))
     return out
 
 
-def lifted(scene_dir: Path, result_file: Path, time_step: float, iterations: int) -> bool:
+def lifted(scene_dir: Path, result_file: Path, setting: Setting) -> bool:
     with tempfile.TemporaryDirectory() as tmp:
-        flags = ("--time-step", repr(time_step), "--solver-iterations", str(iterations))
-        return bool(simulate(scene_dir, result_file, Path(tmp) / "outcome.json", flags)["success"])
+        return bool(simulate(scene_dir, result_file, Path(tmp) / "outcome.json", setting.flags())["success"])
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("keep", type=Path, help="a benchmark's --keep folder")
-    ap.add_argument("--settings", default=DEFAULT_SETTINGS, help="STEP:ITERATIONS,... (default: %(default)s)")
+    ap.add_argument("--settings", default=DEFAULT_SETTINGS,
+                    help="STEP:ITERATIONS[:LIFT_STEP],... (LIFT_STEP m, 0: one joint-space lift; default: %(default)s)")
+    ap.add_argument("--per-category", action="store_true", help="a row per category (scene folder CATEGORY_NNN)")
     ap.add_argument("--methods", default=None, help="comma-separated methods (default: all found)")
     ap.add_argument("--jobs", type=int, default=2, help="simulations run at once (default: %(default)s)")
     args = ap.parse_args(argv)
@@ -61,14 +77,21 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{args.keep}: no kept results", file=sys.stderr)
         return 1
     methods = sorted({m for m, _, _ in trials})
-    totals = Counter(m for m, _, _ in trials)
+    group = (lambda d: d.name.rsplit("_", 1)[0]) if args.per_category else (lambda d: "")
+    groups = sorted({group(d) for _, d, _ in trials})
+    totals = Counter((group(d), m) for m, d, _ in trials)
     w = max(len(m) for m in methods) + 3
-    print(f"{'step':>8} {'iterations':>10}" + "".join(f"{m:>{w}}" for m in methods) + "   (lifted, of the trials)")
+    g = max(len(x) for x in groups) + 2 if args.per_category else 0
+    print(f"{'step':>8} {'iterations':>10} {'lift step':>9} {'':{g}}" + "".join(f"{m:>{w}}" for m in methods)
+          + "   (lifted, of the trials)")
     with ThreadPoolExecutor(args.jobs) as pool:
-        for label, step, iterations in settings:
-            runs = [(m, pool.submit(lifted, d, f, step, iterations)) for m, d, f in trials if f is not None]
-            ok = Counter(m for m, fut in runs if fut.result())
-            print(f"{label:>8} {iterations:>10}" + "".join(f"{f'{ok[m]}/{totals[m]}':>{w}}" for m in methods), flush=True)
+        for s in settings:
+            runs = [((group(d), m), pool.submit(lifted, d, f, s)) for m, d, f in trials if f is not None]
+            ok = Counter(key for key, fut in runs if fut.result())
+            lift = "default" if s.lift_step is None else f"{s.lift_step:g}"
+            for x in groups:
+                cells = "".join(f"{f'{ok[x, m]}/{totals[x, m]}':>{w}}" for m in methods)
+                print(f"{s.label:>8} {s.iterations:>10} {lift:>9} {x:{g}}" + cells, flush=True)
     return 0
 
 

@@ -4,8 +4,8 @@
 // Every arm starts at neutral, the arms used move (minimum-jerk in joint
 // space) to the pre-grasp joints, then to the grasp joints (the approach
 // along the grasp frame's +z), close the fingers from open_width with their
-// limited force, lift the grasp frame 0.15 m along base +z (IK seeded with
-// the grasp joints) and hold 2 s; an arm not used stays at neutral.
+// limited force, lift the grasp frame 0.15 m straight up along base +z (IK
+// waypoints, SimConfig::lift_step) and hold 2 s; an arm not used stays at neutral.
 // Success: the target's centre of mass ends at least success_lift (0.10 m)
 // above where it rested after the settle phase, and the target touches both
 // fingers of every gripper used.
@@ -52,7 +52,10 @@ struct SimOutcome {
   /// What the robot touches at the end of the approach, one "a|b" per touching pair (URDF link names,
   /// "table", "target", "object <i>" for others), sorted: what blocked an arm that stopped short.
   std::vector<std::string> approach_contacts;
-  bool lift_ik_solved = false;     ///< the lifted pose was solved (else its best effort was used)
+  bool lift_ik_solved = false;     ///< the lift's poses were solved (else their best effort was used)
+  /// Largest distance (m) of a gripper's commanded grasp frame from the
+  /// vertical line it is lifted along (kinematics of the commanded joints).
+  double lift_deviation = 0;
   bool via_ik_solved = true;       ///< the via pose above the pre-grasp was solved (else the arm went straight)
   /// Largest displacement of another object's centre of mass (m): what the
   /// arms knocked on the way (the planner checks the gripper at the grasp

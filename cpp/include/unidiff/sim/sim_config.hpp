@@ -120,6 +120,12 @@ struct SimConfig {
   double hold_duration = 2.0;
   /// How far the grasp frame is raised along base +z (m).
   double lift_height = 0.15;
+  /// Spacing (m) of the IK waypoints the lift follows, so that the grasp
+  /// frame rises on a straight line (0: one joint-space move from the grasp
+  /// joints to the lifted ones, whose endpoint bows off the line). Two arms
+  /// holding one rigid object must move together: with one joint-space move
+  /// each, their grippers' bows differ and wrench the object in the pads.
+  double lift_step = 0.01;
 
   // ---- success ---------------------------------------------------------------------
   /// The target's centre of mass must end at least this far (m) above where
