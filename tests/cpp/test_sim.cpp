@@ -86,11 +86,12 @@ void writeZeroLabels(const std::filesystem::path& file, std::size_t n) {
   out.write(reinterpret_cast<const char*>(zeros.data()), static_cast<std::streamsize>(n * sizeof(std::int32_t)));
 }
 
-/// DIR/gt/gt.json with the table and the box mug as the target.
-void writeMugScene(const std::filesystem::path& dir) {
+/// DIR/gt/gt.json with the table and `boxes` (relative to `at`) as the target of `category`.
+void writeBoxScene(const std::filesystem::path& dir, const std::vector<Box>& boxes, const Eigen::Vector3d& at,
+                   const std::string& category) {
   std::filesystem::create_directories(dir / "gt");
-  writeBoxesPly(dir / "gt" / "object_00.ply", kMugBoxes, kMugAt);
-  writeZeroLabels(dir / "gt" / "object_00_parts.npy", 12 * kMugBoxes.size());
+  writeBoxesPly(dir / "gt" / "object_00.ply", boxes, at);
+  writeZeroLabels(dir / "gt" / "object_00_parts.npy", 12 * boxes.size());
   const Camera cam = loadRigCamera();
   const Json gt = {
       {"type", "unidiffgrasp.scene_gt"},
@@ -98,10 +99,13 @@ void writeMugScene(const std::filesystem::path& dir) {
       {"table", {{"top_z", kTableZ}, {"centre_xy", {0.72, 0.0}}, {"size_xy", {0.9, 1.4}}, {"thickness", 0.04}}},
       {"camera", cameraToJson(cam)},
       {"objects",
-       {{{"role", "target"}, {"category", "mug"}, {"mesh", "object_00.ply"}, {"mesh_frame", "base"},
+       {{{"role", "target"}, {"category", category}, {"mesh", "object_00.ply"}, {"mesh_frame", "base"},
          {"face_parts", "object_00_parts.npy"}}}}};
   writeJsonFileAtomic(dir / "gt" / "gt.json", gt);
 }
+
+/// The table and the box mug as the target.
+void writeMugScene(const std::filesystem::path& dir) { writeBoxScene(dir, kMugBoxes, kMugAt, "mug"); }
 
 void stepFor(SimWorld& world, BaxterMultiBody& baxter, double seconds) {
   const long steps = std::lround(seconds / world.config().time_step);
@@ -261,6 +265,54 @@ TEST(SimExecution, TheSameGraspBesideTheMugLiftsNothing) {
   EXPECT_FALSE(out.success);
   EXPECT_LT(std::abs(out.lift_height), 0.01);
   EXPECT_EQ(out.lost_in, "close");
+}
+
+namespace {
+
+/// A top-down grasp by `arm` closing along base x across a bar 3 cm thick,
+/// fingertips 3 cm below its top at `top`. Joints by the planner's reachWithArm.
+ArmGrasp topDownGrasp(const Robot& r, Arm arm, const Eigen::Vector3d& top) {
+  KinematicsWorkspace ws(r.model);
+  ArmGrasp g;
+  g.arm = arm;
+  g.T_base_grasp.linear() << 0, 1, 0,  //
+      1, 0, 0,                         //
+      0, 0, -1;                        // x = base y, y = base x (closing), z = down (approach)
+  g.T_base_grasp.translation() = top - Eigen::Vector3d(0, 0, 0.03);
+  g.width = 0.03;
+  g.open_width = r.gripper.widthMax();
+  const auto reached = reachWithArm(r.model, ws, arm, g.T_base_grasp, r.gripper.pregraspDistance(), SelectionConfig());
+  EXPECT_TRUE(reached.has_value()) << armName(arm);
+  if (reached) {
+    g.grasp = reached->q_grasp;
+    g.pregrasp = reached->q_pregrasp;
+  }
+  return g;
+}
+
+}  // namespace
+
+TEST(SimExecution, BothArmsLiftABarTogetherOnStraightLines) {
+  // A bar 3 cm thick, 8 cm tall and 44 cm long across the robot's front (0.42 kg), each end in one gripper.
+  const Robot r;
+  test::TempDir dir;
+  const Eigen::Vector3d at(0.65, 0.0, kTableZ);
+  writeBoxScene(dir.path(), {{{-0.015, -0.22, 0.0}, {0.015, 0.22, 0.08}}}, at, "keyboard");
+  const SceneTruth truth = loadSceneTruth(dir.path());
+  const GraspPlan plan{true, {topDownGrasp(r, Arm::Left, at + Eigen::Vector3d(0, 0.17, 0.08)),
+                              topDownGrasp(r, Arm::Right, at + Eigen::Vector3d(0, -0.17, 0.08))}};
+  GraspSimulation sim(truth, r.model, r.gripper, SimConfig());
+  const SimOutcome out = sim.execute(plan);
+  EXPECT_TRUE(out.success) << toJson(out).dump();
+  EXPECT_GE(out.lift_height, 0.14);
+  ASSERT_EQ(out.contacts.size(), 2u);
+  for (const FingerContacts& c : out.contacts) {
+    EXPECT_GT(c.pos_y, 0) << armName(c.arm);
+    EXPECT_GT(c.neg_y, 0) << armName(c.arm);
+  }
+  EXPECT_TRUE(out.lost_in.empty()) << out.lost_in;
+  EXPECT_TRUE(out.lift_ik_solved);
+  EXPECT_LT(out.lift_deviation, 0.001);  // both grippers straight up, so the bar is not wrenched between them
 }
 
 TEST(SimCli, MissingResultFileIsOneLineAndNonZero) {
