@@ -209,26 +209,31 @@ TEST(SimScene, BoxMugHasItsVolumeMassAndAnOpenHandle) {
 
 namespace {
 
-/// A top-down grasp of the box mug's bar handle by the left arm, fingers
-/// closing along base x across the 1.5 cm bar, fingertips 3 cm above the
-/// table; shifted by `offset` (base frame). Joints by the planner's reachWithArm.
-GraspPlan handleGrasp(const Robot& r, const Eigen::Vector3d& offset) {
+/// A top-down grasp by `arm`, fingers closing along base x, fingertips 3 cm
+/// below `top`, expecting the pads `width` apart. Joints by the planner's reachWithArm.
+ArmGrasp topDownGrasp(const Robot& r, Arm arm, const Eigen::Vector3d& top, double width) {
   KinematicsWorkspace ws(r.model);
   ArmGrasp g;
-  g.arm = Arm::Left;
+  g.arm = arm;
   g.T_base_grasp.linear() << 0, 1, 0,  //
       1, 0, 0,                         //
       0, 0, -1;                        // x = base y, y = base x (closing), z = down (approach)
-  g.T_base_grasp.translation() = kMugAt + Eigen::Vector3d(0, 0.0725, 0.03) + offset;
-  g.width = 0.015;
+  g.T_base_grasp.translation() = top - Eigen::Vector3d(0, 0, 0.03);
+  g.width = width;
   g.open_width = r.gripper.widthMax();
-  const auto reached = reachWithArm(r.model, ws, g.arm, g.T_base_grasp, r.gripper.pregraspDistance(), SelectionConfig());
-  EXPECT_TRUE(reached.has_value());
+  const auto reached = reachWithArm(r.model, ws, arm, g.T_base_grasp, r.gripper.pregraspDistance(), SelectionConfig());
+  EXPECT_TRUE(reached.has_value()) << armName(arm);
   if (reached) {
     g.grasp = reached->q_grasp;
     g.pregrasp = reached->q_pregrasp;
   }
-  return GraspPlan{false, {g}};
+  return g;
+}
+
+/// The left arm's top-down grasp of the box mug's 1.5 cm bar handle, fingertips
+/// 3 cm above the table; shifted by `offset` (base frame).
+GraspPlan handleGrasp(const Robot& r, const Eigen::Vector3d& offset) {
+  return GraspPlan{false, {topDownGrasp(r, Arm::Left, kMugAt + Eigen::Vector3d(0, 0.0725, 0.06) + offset, 0.015)}};
 }
 
 /// Executes the handle grasp shifted by `offset` on the box mug scene.
@@ -267,31 +272,6 @@ TEST(SimExecution, TheSameGraspBesideTheMugLiftsNothing) {
   EXPECT_EQ(out.lost_in, "close");
 }
 
-namespace {
-
-/// A top-down grasp by `arm` closing along base x across a bar 3 cm thick,
-/// fingertips 3 cm below its top at `top`. Joints by the planner's reachWithArm.
-ArmGrasp topDownGrasp(const Robot& r, Arm arm, const Eigen::Vector3d& top) {
-  KinematicsWorkspace ws(r.model);
-  ArmGrasp g;
-  g.arm = arm;
-  g.T_base_grasp.linear() << 0, 1, 0,  //
-      1, 0, 0,                         //
-      0, 0, -1;                        // x = base y, y = base x (closing), z = down (approach)
-  g.T_base_grasp.translation() = top - Eigen::Vector3d(0, 0, 0.03);
-  g.width = 0.03;
-  g.open_width = r.gripper.widthMax();
-  const auto reached = reachWithArm(r.model, ws, arm, g.T_base_grasp, r.gripper.pregraspDistance(), SelectionConfig());
-  EXPECT_TRUE(reached.has_value()) << armName(arm);
-  if (reached) {
-    g.grasp = reached->q_grasp;
-    g.pregrasp = reached->q_pregrasp;
-  }
-  return g;
-}
-
-}  // namespace
-
 TEST(SimExecution, BothArmsLiftABarTogetherOnStraightLines) {
   // A bar 3 cm thick, 8 cm tall and 44 cm long across the robot's front (0.42 kg), each end in one gripper.
   const Robot r;
@@ -299,8 +279,8 @@ TEST(SimExecution, BothArmsLiftABarTogetherOnStraightLines) {
   const Eigen::Vector3d at(0.65, 0.0, kTableZ);
   writeBoxScene(dir.path(), {{{-0.015, -0.22, 0.0}, {0.015, 0.22, 0.08}}}, at, "keyboard");
   const SceneTruth truth = loadSceneTruth(dir.path());
-  const GraspPlan plan{true, {topDownGrasp(r, Arm::Left, at + Eigen::Vector3d(0, 0.17, 0.08)),
-                              topDownGrasp(r, Arm::Right, at + Eigen::Vector3d(0, -0.17, 0.08))}};
+  const GraspPlan plan{true, {topDownGrasp(r, Arm::Left, at + Eigen::Vector3d(0, 0.17, 0.08), 0.03),
+                              topDownGrasp(r, Arm::Right, at + Eigen::Vector3d(0, -0.17, 0.08), 0.03)}};
   GraspSimulation sim(truth, r.model, r.gripper, SimConfig());
   const SimOutcome out = sim.execute(plan);
   EXPECT_TRUE(out.success) << toJson(out).dump();

@@ -34,9 +34,11 @@ std::pair<ArmJoints, ArmJoints> alongWaypoints(const std::vector<ArmJoints>& way
   const int last = static_cast<int>(waypoints.size()) - 1;
   const double u = std::clamp(s, 0.0, 1.0) * last;
   const int i = std::min(static_cast<int>(u), last - 1);
-  // Catmull-Rom tangents (per segment of s), one-sided at the ends.
+  // Catmull-Rom tangents (per segment of s): central differences, one-sided at the ends.
   auto tangent = [&](int k) -> ArmJoints {
-    return 0.5 * (waypoints[std::min(k + 1, last)] - waypoints[std::max(k - 1, 0)]) * (k == 0 || k == last ? 2.0 : 1.0);
+    if (k == 0) return waypoints[1] - waypoints[0];
+    if (k == last) return waypoints[last] - waypoints[last - 1];
+    return 0.5 * (waypoints[k + 1] - waypoints[k - 1]);
   };
   const ArmJoints &p0 = waypoints[i], &p1 = waypoints[i + 1];
   const ArmJoints m0 = tangent(i), m1 = tangent(i + 1);
