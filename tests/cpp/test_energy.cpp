@@ -250,6 +250,48 @@ TEST(GraspEnergy, InvariantToRigidMotionsOfCloudAndGraspTogether) {
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LE(relErr(b[i], a[i]), 1e-4f) << i;
 }
 
+// Each query searches only the points near the gripper (one pass over the
+// cloud per pose picks them). Points just inside the radius of the queries
+// farthest out (fingertip, palm corners), on the side away from the others,
+// must all be found: the neighbour count is the one a search of the whole
+// cloud gives, here done by brute force in double.
+TEST(GraspEnergy, NeighboursFarthestFromTheGripperCentreAreFound) {
+  GraspEnergy model(shipped().weights());
+  const Eigen::Matrix3Xf& g = model.weights().query_points;
+  const float r = model.info().radius;
+  const long K = model.info().neighbours;
+  const Eigen::Vector3f centre = g.rowwise().mean();
+  GraspPose H;
+  H.R = Eigen::AngleAxisf(0.7f, Eigen::Vector3f(0.2f, 1.0f, -0.4f).normalized()).toRotationMatrix();
+  H.t = Eigen::Vector3f(0.3f, -0.1f, 0.5f);
+  std::mt19937 rng(7);
+  std::normal_distribution<float> jitter(0.0f, 0.3f);
+  std::vector<Eigen::Vector3f> points;
+  for (long i = 0; i < g.cols(); ++i) {
+    const Eigen::Vector3f out = (g.col(i) - centre).normalized();
+    for (int n = 0; n < 3; ++n) {
+      const Eigen::Vector3f dir = (out + Eigen::Vector3f(jitter(rng), jitter(rng), jitter(rng))).normalized();
+      points.push_back(H.R * (g.col(i) + 0.97f * r * (dir.dot(out) > 0 ? dir : out)) + H.t);
+    }
+  }
+  for (int n = 0; n < 400; ++n) points.push_back(H.t + Eigen::Vector3f(4.0f + 0.01f * n, -3.0f, 2.0f));  // far away
+  Eigen::Matrix3Xf cloud(3, static_cast<long>(points.size()));
+  for (std::size_t j = 0; j < points.size(); ++j) cloud.col(static_cast<long>(j)) = points[j];
+
+  long expected = 0, farthest_out = 0;
+  for (long i = 0; i < g.cols(); ++i) {
+    const Eigen::Vector3d q = (H.R * g.col(i) + H.t).cast<double>();
+    long n = 0;
+    for (const Eigen::Vector3f& p : points) n += (p.cast<double>() - q).squaredNorm() < double(r) * r;
+    expected += std::min(n, K);
+    farthest_out = std::max(farthest_out, n);
+  }
+  ASSERT_GE(farthest_out, 3);
+  std::vector<float> e;
+  model.evaluate(EnergyCloud(cloud), {H}, 0.0f, e, nullptr);
+  EXPECT_EQ(model.neighbourColumns(), expected);
+}
+
 TEST(GraspEnergy, FarFromTheCloudIsExpensiveAndTheScorePullsBack) {
   const Fixture& f = fixture();
   const Eigen::Vector3f mean = f.cloud.points().rowwise().mean();

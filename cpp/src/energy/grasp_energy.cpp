@@ -54,6 +54,7 @@ struct GraspEnergy::Workspace {
     if (d2.size() < n) {
       d2.resize(n);
       cand.resize(static_cast<std::size_t>(n));
+      near.resize(static_cast<std::size_t>(n));
     }
   }
 
@@ -64,6 +65,7 @@ struct GraspEnergy::Workspace {
   Eigen::ArrayXf rho, drho;      ///< per query: r^2 / r_i^2 (1 without a cut) and dE/drho
   Eigen::ArrayXf s, wk, kernel_grad, d2;
   std::vector<int> cand;
+  std::vector<int> near;  ///< one pose: the cloud points within reach of any query, ascending
   Eigen::MatrixXf A1, sig1, S1, dS1, A2, sig2, Hh, dH;
   // Each pose of a block: its neighbours (cloud index, query index), cut points, nearest point to the centre.
   std::vector<int> nb_point, nb_query, nb_count, cut_point, nearest;
@@ -85,6 +87,11 @@ GraspPose applyTangent(const GraspPose& H, const PoseTangent& phi) {
 
 GraspEnergy::GraspEnergy(EnergyWeights weights) : w_(std::move(weights)) {
   if (w_.head.empty()) throw std::invalid_argument("GraspEnergy: the head has no hidden layer");
+  if (w_.query_points.cols() > 0) {
+    query_centre_ = w_.query_points.rowwise().mean();
+    query_reach_ = (w_.query_points.colwise() - query_centre_).colwise().norm().maxCoeff() + w_.info.radius +
+                   1e-3f;  // float rounding, and a rotation a little off orthonormal
+  }
 }
 GraspEnergy::~GraspEnergy() = default;
 GraspEnergy::GraspEnergy(GraspEnergy&&) noexcept = default;
@@ -159,12 +166,25 @@ void GraspEnergy::findNeighbours(const EnergyCloud& cloud, const GraspPose& H, W
   ws.q.colwise() += H.t;
   int* nb_point = ws.nb_point.data() + slot * ws.max_cols;
   int* nb_query = ws.nb_query.data() + slot * ws.max_cols;
+  // Only the points within query_reach_ of the query points' centre can lie
+  // within the radius of a query: one pass over the cloud finds them (in
+  // ascending order, so the neighbours and their sums are those of a search
+  // over the whole cloud), and each query searches those alone.
+  const Eigen::Vector3f qc = H.R * query_centre_ + H.t;
+  const float reach2 = query_reach_ * query_reach_;
+  ws.d2.head(N) = (P.colwise() - qc).colwise().squaredNorm().transpose().array();
+  long n_near = 0;
+  for (long j = 0; j < N; ++j)
+    if (ws.d2[j] <= reach2) ws.near[static_cast<std::size_t>(n_near++)] = static_cast<int>(j);
   int M = 0;
   for (long i = 0; i < Q; ++i) {
-    ws.d2.head(N) = (P.colwise() - ws.q.col(i)).colwise().squaredNorm().transpose().array();
+    const Eigen::Vector3f qi = ws.q.col(i);
     int nc = 0;
-    for (long j = 0; j < N; ++j)
-      if (ws.d2[j] < r2) ws.cand[static_cast<std::size_t>(nc++)] = static_cast<int>(j);
+    for (long u = 0; u < n_near; ++u) {
+      const int j = ws.near[static_cast<std::size_t>(u)];
+      ws.d2[j] = (P.col(j) - qi).squaredNorm();
+      if (ws.d2[j] < r2) ws.cand[static_cast<std::size_t>(nc++)] = j;
+    }
     int& cut = ws.cut_point[static_cast<std::size_t>(slot * Q + i)];
     cut = -1;
     if (nc > K) {  // the kernel ends at the (K+1)-th nearest point

@@ -63,6 +63,8 @@ class GraspEnergy {
   void poseGradient(const EnergyCloud& cloud, const GraspPose& H, Workspace& ws, long slot, PoseTangent& grad) const;
 
   EnergyWeights w_;
+  Eigen::Vector3f query_centre_ = Eigen::Vector3f::Zero();  ///< mean of the query points (grasp frame)
+  float query_reach_ = 0.0f;  ///< farthest query point from query_centre_, plus the query radius
   mutable std::vector<std::unique_ptr<Workspace>> workspaces_;
 };
 
