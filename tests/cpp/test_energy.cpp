@@ -274,7 +274,7 @@ TEST(GraspEnergy, NeighboursFarthestFromTheGripperCentreAreFound) {
       points.push_back(H.R * (g.col(i) + 0.97f * r * (dir.dot(out) > 0 ? dir : out)) + H.t);
     }
   }
-  for (int n = 0; n < 400; ++n) points.push_back(H.t + Eigen::Vector3f(4.0f + 0.01f * n, -3.0f, 2.0f));  // far away
+  for (int n = 0; n < 400; ++n) points.push_back(H.t + Eigen::Vector3f(4.0f + 0.01f * static_cast<float>(n), -3.0f, 2.0f));  // far away
   Eigen::Matrix3Xf cloud(3, static_cast<long>(points.size()));
   for (std::size_t j = 0; j < points.size(); ++j) cloud.col(static_cast<long>(j)) = points[j];
 
