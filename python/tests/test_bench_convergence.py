@@ -1,7 +1,9 @@
 """The convergence study's settings parse as steps, iterations and, optionally, the lift's waypoint step."""
 import pytest
 
-from unidiffgrasp.bench.convergence import DEFAULT_SETTINGS, Setting, parse_settings
+from pathlib import Path
+
+from unidiffgrasp.bench.convergence import DEFAULT_SETTINGS, Setting, changed, parse_settings
 
 
 def test_settings_are_exact_fractions_or_decimals_with_iterations():
@@ -21,3 +23,12 @@ def test_a_lift_step_becomes_the_simulators_flag():
 def test_a_setting_without_iterations_or_with_extra_fields_is_an_error(bad):
     with pytest.raises(ValueError):
         parse_settings(bad)
+
+
+def test_trials_that_came_out_otherwise_are_counted_per_category_and_method():
+    a, b, c = Path("keep/laptop_000"), Path("keep/laptop_001"), Path("keep/pot_000")
+    first = {("part-guided", a): True, ("part-guided", b): False, ("part-guided", c): True}
+    now = {("part-guided", a): False, ("part-guided", b): False, ("part-guided", c): True}
+    by_category = changed(first, now, lambda d: d.name.rsplit("_", 1)[0])
+    assert by_category == {("laptop", "part-guided"): 1}
+    assert changed(first, first, lambda d: "") == {}

@@ -6,8 +6,10 @@ because the contact solver has not converged, nor should a finer step
 make a bad grasp hold. This re-executes every ``result_<method>.json``
 (status ok) of a ``--keep`` folder with ``unidiff_sim --time-step T
 --solver-iterations K [--lift-step L]`` for each setting and prints how
-many lifted, per method (and per category with ``--per-category``). The
-plans are the same in every row; only the simulation differs.
+many lifted, per method (and per category with ``--per-category``), and
+after the first row how many trials came out otherwise than in the first
+(a grasp that holds by a margin holds in every row). The plans are the
+same in every row; only the simulation differs.
 
     python -m unidiffgrasp.bench.convergence KEEP_DIR [--settings 1/240:50,1/500:100:0] [--methods part-guided]
 """
@@ -56,6 +58,11 @@ def lifted(scene_dir: Path, result_file: Path, setting: Setting) -> bool:
         return bool(simulate(scene_dir, result_file, Path(tmp) / "outcome.json", setting.flags())["success"])
 
 
+def changed(first: dict, now: dict, group) -> Counter:
+    """Per (group(scene), method): the trials (keys (method, scene_dir)) whose outcome differs between two rows."""
+    return Counter((group(d), m) for (m, d), ok in now.items() if ok != first[m, d])
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("keep", type=Path, help="a benchmark's --keep folder")
@@ -82,15 +89,21 @@ def main(argv: list[str] | None = None) -> int:
     totals = Counter((group(d), m) for m, d, _ in trials)
     w = max(len(m) for m in methods) + 3
     g = max(len(x) for x in groups) + 2 if args.per_category else 0
+    w += 14  # "27/30 (3 other)"
     print(f"{'step':>8} {'iterations':>10} {'lift step':>9} {'':{g}}" + "".join(f"{m:>{w}}" for m in methods)
-          + "   (lifted, of the trials)")
+          + "   (lifted, of the trials; how many came out otherwise than in the first row)")
+    first: dict | None = None
     with ThreadPoolExecutor(args.jobs) as pool:
         for s in settings:
-            runs = [((group(d), m), pool.submit(lifted, d, f, s)) for m, d, f in trials if f is not None]
-            ok = Counter(key for key, fut in runs if fut.result())
+            runs = {(m, d): pool.submit(lifted, d, f, s) for m, d, f in trials if f is not None}
+            outcome = {key: fut.result() for key, fut in runs.items()}
+            ok = Counter((group(d), m) for (m, d), held in outcome.items() if held)
+            other = changed(first, outcome, group) if first is not None else None
+            first = first if first is not None else outcome
             lift = "default" if s.lift_step is None else f"{s.lift_step:g}"
             for x in groups:
-                cells = "".join(f"{f'{ok[x, m]}/{totals[x, m]}':>{w}}" for m in methods)
+                cells = "".join(f"{f'{ok[x, m]}/{totals[x, m]}' + ('' if other is None else f' ({other[x, m]} other)'):>{w}}"
+                                for m in methods)
                 print(f"{s.label:>8} {s.iterations:>10} {lift:>9} {x:{g}}" + cells, flush=True)
     return 0
 
