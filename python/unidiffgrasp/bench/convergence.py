@@ -87,9 +87,8 @@ def main(argv: list[str] | None = None) -> int:
     group = (lambda d: d.name.rsplit("_", 1)[0]) if args.per_category else (lambda d: "")
     groups = sorted({group(d) for _, d, _ in trials})
     totals = Counter((group(d), m) for m, d, _ in trials)
-    w = max(len(m) for m in methods) + 3
+    w = max(len(m) for m in methods) + 17  # room for "27/30 (3 other)"
     g = max(len(x) for x in groups) + 2 if args.per_category else 0
-    w += 14  # "27/30 (3 other)"
     print(f"{'step':>8} {'iterations':>10} {'lift step':>9} {'':{g}}" + "".join(f"{m:>{w}}" for m in methods)
           + "   (lifted, of the trials; how many came out otherwise than in the first row)")
     first: dict | None = None
@@ -98,8 +97,9 @@ def main(argv: list[str] | None = None) -> int:
             runs = {(m, d): pool.submit(lifted, d, f, s) for m, d, f in trials if f is not None}
             outcome = {key: fut.result() for key, fut in runs.items()}
             ok = Counter((group(d), m) for (m, d), held in outcome.items() if held)
-            other = changed(first, outcome, group) if first is not None else None
-            first = first if first is not None else outcome
+            other = None if first is None else changed(first, outcome, group)
+            if first is None:
+                first = outcome
             lift = "default" if s.lift_step is None else f"{s.lift_step:g}"
             for x in groups:
                 cells = "".join(f"{f'{ok[x, m]}/{totals[x, m]}' + ('' if other is None else f' ({other[x, m]} other)'):>{w}}"
