@@ -23,9 +23,8 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from ..world.dataset import REPO
+from .judge import GRIPPER, target_mesh
 
-GRIPPER = json.loads((REPO / "models" / "baxter" / "gripper.json").read_text())
 SEEN_M = 0.002  # a mesh point this close to the first surface along its camera ray was seen
 
 
@@ -44,9 +43,7 @@ class Target:
     """A scene's target mesh, surface samples and camera centre."""
 
     def __init__(self, scene_dir: Path):
-        gt = json.loads((scene_dir / "gt" / "gt.json").read_text())
-        target = next(o for o in gt["objects"] if o["role"] == "target")
-        self.mesh = trimesh.load(scene_dir / "gt" / target["mesh"], process=False)
+        self.mesh = target_mesh(scene_dir)
         spacing_area = 1e-6  # about one sample per square millimetre
         count = int(max(20000, min(200000, self.mesh.area / spacing_area)))
         self.points = np.asarray(trimesh.sample.sample_surface(self.mesh, count, seed=0)[0])

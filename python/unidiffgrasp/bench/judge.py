@@ -21,7 +21,19 @@ import trimesh
 
 from ..world.dataset import REPO, label_exe
 
-GRASP_CENTRE = np.asarray(json.loads((REPO / "models" / "baxter" / "gripper.json").read_text())["grasp_centre"])
+GRIPPER = json.loads((REPO / "models" / "baxter" / "gripper.json").read_text())
+GRASP_CENTRE = np.asarray(GRIPPER["grasp_centre"])
+
+
+def scene_target(scene_dir: Path) -> tuple[dict, dict]:
+    """A procedural scene's ground truth (``gt/gt.json``) and the entry of its target object."""
+    gt = json.loads((scene_dir / "gt" / "gt.json").read_text())
+    return gt, next(o for o in gt["objects"] if o["role"] == "target")
+
+
+def target_mesh(scene_dir: Path) -> trimesh.Trimesh:
+    """The target's ground-truth mesh as written (not processed)."""
+    return trimesh.load(scene_dir / "gt" / scene_target(scene_dir)[1]["mesh"], process=False)
 
 
 @dataclass
@@ -39,8 +51,7 @@ class GroundTruth:
     @classmethod
     @functools.lru_cache(maxsize=4)  # every method of a trial is judged on the same scene
     def load(cls, scene_dir: Path) -> "GroundTruth":
-        gt = json.loads((scene_dir / "gt" / "gt.json").read_text())
-        target = next(o for o in gt["objects"] if o["role"] == "target")
+        gt, target = scene_target(scene_dir)
         mesh_file = scene_dir / "gt" / target["mesh"]
         parts_file = scene_dir / "gt" / target["face_parts"]
         mesh = trimesh.load(mesh_file, process=False)

@@ -25,13 +25,13 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from ..world.dataset import REPO
+from .judge import GRIPPER, target_mesh
 
 TILTED_DEG = 25.0  # a pad this far off is reported as tilted
 
 
-def load_pads(gripper_file: Path = REPO / "models" / "baxter" / "gripper.json") -> dict:
-    g = json.loads(gripper_file.read_text())
+def load_pads(g: dict = GRIPPER) -> dict:
+    """The pads' closing region (grasp frame) and friction, from a gripper description."""
     pad = next(b for b in g["collision"]["boxes"] if b["name"] == "pad")
     return {"half_x": pad["size"][0] / 2, "z_lo": pad["z_centre"] - pad["size"][2] / 2,
             "z_hi": pad["z_centre"] + pad["size"][2] / 2, "half_open": g["width_max"] / 2,
@@ -61,18 +61,16 @@ def pad_angles(points: np.ndarray, normals: np.ndarray, T_base_grasp: np.ndarray
 
 
 def target_surface(scene_dir: Path, samples: int = 150000) -> tuple[np.ndarray, np.ndarray]:
-    gt = json.loads((scene_dir / "gt" / "gt.json").read_text())
-    target = next(o for o in gt["objects"] if o["role"] == "target")
-    mesh = trimesh.load(scene_dir / "gt" / target["mesh"], process=False)
+    mesh = target_mesh(scene_dir)
     pts, faces = trimesh.sample.sample_surface_even(mesh, samples, seed=0)
     return np.asarray(pts), np.asarray(mesh.face_normals[faces])
 
 
 def tally(keep: Path, categories: list[str] | None, method: str, patch: float = 0.003) -> dict:
-    """{"held"/"dropped": {"pads", "tilted", "outside", "grasps", "grasps_outside2"}} (a dual pair: 4 pads)."""
+    """{"held"/"dropped": {"trials", "pads", "tilted", "outside", "trials_outside2"}} (a dual pair: 4 pads)."""
     pads = load_pads()
     cone = math.degrees(math.atan(pads["friction"]))
-    out = {k: {"pads": 0, "tilted": 0, "outside": 0, "grasps": 0, "grasps_outside2": 0} for k in ("held", "dropped")}
+    out = {k: {"trials": 0, "pads": 0, "tilted": 0, "outside": 0, "trials_outside2": 0} for k in ("held", "dropped")}
     for result_file in sorted(keep.glob(f"*/result_{method}.json")):
         scene = result_file.parent
         if categories and scene.name.rsplit("_", 1)[0] not in categories:
@@ -88,8 +86,8 @@ def tally(keep: Path, categories: list[str] | None, method: str, patch: float = 
         row["pads"] += len(angles)
         row["tilted"] += sum(a > TILTED_DEG for a in angles)
         row["outside"] += sum(a > cone for a in angles)
-        row["grasps"] += 1
-        row["grasps_outside2"] += sum(a > cone for a in angles) >= 2
+        row["trials"] += 1
+        row["trials_outside2"] += sum(a > cone for a in angles) >= 2
     out["cone_deg"] = cone
     return out
 
@@ -102,14 +100,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--patch", type=float, default=0.003, help="m; the first-touch patch depth (default: %(default)s)")
     args = ap.parse_args(argv)
     t = tally(args.keep, args.categories.split(",") if args.categories else None, args.method, args.patch)
-    if not t["held"]["grasps"] + t["dropped"]["grasps"]:
+    if not t["held"]["trials"] + t["dropped"]["trials"]:
         print(f"{args.keep}: no executed {args.method} results", file=sys.stderr)
         return 1
     print(f"{args.method}: pad contact normals on the true mesh (friction cone {t['cone_deg']:.0f} deg)")
     print(f"{'outcome':<10}{'trials':>8}{'pads':>8}{f'> {TILTED_DEG:g} deg':>10}{'> cone':>8}{'trials, 2+ pads > cone':>24}")
     for k in ("held", "dropped"):
         r = t[k]
-        print(f"{k:<10}{r['grasps']:>8}{r['pads']:>8}{r['tilted']:>10}{r['outside']:>8}{r['grasps_outside2']:>24}")
+        print(f"{k:<10}{r['trials']:>8}{r['pads']:>8}{r['tilted']:>10}{r['outside']:>8}{r['trials_outside2']:>24}")
     return 0
 
 

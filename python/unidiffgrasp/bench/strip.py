@@ -14,20 +14,19 @@ and writes them side by side.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 import cv2
 import numpy as np
-import trimesh
+
+from .judge import scene_target, target_mesh
 
 
 def target_pixel(scene_dir: Path) -> tuple[int, int]:
     """Where the camera sees the centre of the target's ground-truth mesh (u, v)."""
-    gt = json.loads((scene_dir / "gt" / "gt.json").read_text())
-    target = next(o for o in gt["objects"] if o["role"] == "target")
-    centre = trimesh.load(scene_dir / "gt" / target["mesh"], process=False).bounds.mean(axis=0)
+    gt, _ = scene_target(scene_dir)
+    centre = target_mesh(scene_dir).bounds.mean(axis=0)
     cam = gt["camera"]
     T = np.asarray(cam["T_base_camera"], float)
     p = T[:3, :3].T @ (centre - T[:3, 3])
