@@ -240,6 +240,20 @@ def test_kettle_sizes_and_handle_clearance():
         assert spout[:, 0].max() > body.vertices[:, 0].max() + 0.02  # sticks out on +x
 
 
+def test_kettle_is_weighed_as_an_empty_shell_and_nothing_else_is():
+    # Meshed solid, a kettle weighs as much as a real empty one only as a shell:
+    # 0.6 mm of steel over its surface, not its enclosed volume at the simulator's 400 kg/m^3.
+    for seed in SEEDS:
+        inst = instance("kettle", seed)
+        wall, density = inst.shell
+        shell_kg = inst.shape.mesh.area * wall * density
+        assert 0.45 <= shell_kg <= 1.0, (seed, shell_kg)
+        assert inst.shape.mesh.volume * 400 > shell_kg
+    for name in CATEGORIES:
+        if name != "kettle":
+            assert instance(name, 0).shell is None, name
+
+
 def test_basin_sizes_and_rim():
     for seed in SEEDS:
         inst = instance("basin", seed)

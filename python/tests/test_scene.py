@@ -131,6 +131,7 @@ def test_layout(mug_scene):
     for o, m in zip(gt["objects"], meshes, strict=True):
         assert m.bounds[0, 2] == pytest.approx(-0.15, abs=1e-6)  # on the table
         assert o["pixels"] > 0
+        assert "shell" not in o  # the mug's mesh models its walls: the simulator weighs its volume
 
     # distractors do not overlap the target: footprint circles apart
     def circle(o, m):
@@ -283,3 +284,11 @@ def test_committed_demo_scenes_are_what_make_demos_renders(tmp_path, rig):
             assert a.shape == b.shape, f"demo/{name}/{f}"
             off = np.abs(a - b)
             assert off.max() <= 1 and (off > 0).mean() < 1e-3, f"demo/{name}/{f}: {(off > 0).sum()} values off"
+
+
+def test_a_kettle_scene_tells_the_simulator_to_weigh_a_shell(tmp_path, rig):
+    cfg = SceneConfig(image_scale=0.25, shadows=False)
+    make_scene("kettle", 5003, tmp_path / "k", cfg, rig)
+    gt = json.loads((tmp_path / "k/gt/gt.json").read_text())
+    target = next(o for o in gt["objects"] if o["role"] == "target")
+    assert target["shell"] == {"wall": pytest.approx(0.0006), "density": pytest.approx(7900.0)}

@@ -11,6 +11,7 @@
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 
 #include "support/support.hpp"
+#include "unidiff/common/error.hpp"
 #include "unidiff/io/json_file.hpp"
 #include "unidiff/sim/scene_bodies.hpp"
 
@@ -172,6 +173,39 @@ TEST(SimBaxter, AnArmReachesAPoseWhereItsUrdfCylindersOverlapTheirGrandparent) {
   std::string touching;
   for (const auto& [a, b] : world.touchingPairs(0.001)) touching += baxter.linkName(a) + "|" + baxter.linkName(b) + " ";
   EXPECT_LT(err.cwiseAbs().maxCoeff(), 0.01) << err.transpose() << "; touching: " << touching;
+}
+
+TEST(SimScene, AShellWeighsItsWallNotItsVolume) {
+  // A closed 10 cm cube as a 1 mm steel shell: 7900 x 0.001 x 0.06 m^2 = 0.474 kg (solid at 400 kg/m^3: 0.4 kg),
+  // its inertia that of six square sheets, 5/18 m L^2 about each axis (a solid cube's: m L^2 / 6).
+  test::TempDir dir;
+  const double L = 0.1;
+  writeBoxScene(dir.path(), {Box{Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(L)}}, Eigen::Vector3d(0.7, 0, kTableZ), "kettle");
+  const auto gt_file = dir.path() / "gt" / "gt.json";
+  Json gt = readJsonFile(gt_file);
+  gt["objects"][0]["shell"] = {{"wall", 0.001}, {"density", 7900.0}};
+  writeJsonFileAtomic(gt_file, gt);
+  const SceneTruth truth = loadSceneTruth(dir.path());
+  ASSERT_TRUE(truth.objects[0].shell.has_value());
+  const MeshMassProperties mp = shellMassProperties(truth.objects[0].mesh.vertices, truth.objects[0].mesh.triangles, 0.001, "cube");
+  // (The PLY holds float coordinates: a few parts in 10^7.)
+  EXPECT_NEAR(mp.volume, 0.001 * 6 * L * L, 1e-6 * mp.volume);
+  EXPECT_LT((mp.centroid - Eigen::Vector3d(0.7, 0, kTableZ) - Eigen::Vector3d::Constant(L / 2)).norm(), 1e-6);
+  const Eigen::Matrix3d sheets = Eigen::Matrix3d::Identity() * 5.0 / 18 * mp.volume * L * L;
+  EXPECT_LT((mp.inertia - sheets).norm(), 1e-5 * sheets.norm());
+
+  SimWorld world{SimConfig()};
+  const SceneBodies scene(world, truth, 0.8);
+  EXPECT_NEAR(scene.objects()[0].mass, 7900 * 0.001 * 6 * L * L, 1e-6);
+
+  gt["objects"][0]["shell"]["wall"] = 0.0;
+  writeJsonFileAtomic(gt_file, gt);
+  try {
+    loadSceneTruth(dir.path());
+    ADD_FAILURE() << "a shell without a wall loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("shell"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SimScene, BoxMugHasItsVolumeMassAndAnOpenHandle) {

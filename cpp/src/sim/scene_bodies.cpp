@@ -39,6 +39,31 @@ MeshMassProperties meshMassProperties(const Eigen::MatrixX3d& vertices, const Ei
   return m;
 }
 
+MeshMassProperties shellMassProperties(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+                                       double wall, const std::string& input) {
+  // A uniform triangle a, b, c of area A: integral of x = A s / 3, of x x^T = A/12 (aa' + bb' + cc' + s s'), s = a + b + c.
+  double area = 0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (Eigen::Index f = 0; f < triangles.rows(); ++f) {
+    const Eigen::Vector3d a = vertices.row(triangles(f, 0)).transpose();
+    const Eigen::Vector3d b = vertices.row(triangles(f, 1)).transpose();
+    const Eigen::Vector3d c = vertices.row(triangles(f, 2)).transpose();
+    const double A = (b - a).cross(c - a).norm() / 2;
+    const Eigen::Vector3d s = a + b + c;
+    area += A;
+    first += A * s / 3;
+    second += A / 12 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+  }
+  if (!(area > 0 && wall > 0)) throw InputError(input, "shell has no area or no wall thickness");
+  MeshMassProperties m;
+  m.volume = wall * area;
+  m.centroid = first / area;
+  const Eigen::Matrix3d central = wall * (second - area * m.centroid * m.centroid.transpose());
+  m.inertia = central.trace() * Eigen::Matrix3d::Identity() - central;
+  return m;
+}
+
 SceneBodies::SceneBodies(SimWorld& world, const SceneTruth& scene, double object_friction) : world_(world) {
   const SimConfig& cfg = world.config();
   const TableTruth& t = scene.table;
@@ -52,7 +77,9 @@ SceneBodies::SceneBodies(SimWorld& world, const SceneTruth& scene, double object
 
   for (const ObjectTruth& o : scene.objects) {
     const std::string input = o.mesh_file.string();
-    const MeshMassProperties mp = meshMassProperties(o.mesh.vertices, o.mesh.triangles, input);
+    const MeshMassProperties mp = o.shell ? shellMassProperties(o.mesh.vertices, o.mesh.triangles, o.shell->wall, input)
+                                          : meshMassProperties(o.mesh.vertices, o.mesh.triangles, input);
+    const double density = o.shell ? o.shell->density : cfg.object_density;
     // The body frame: centroid and principal axes (Bullet wants a diagonal inertia).
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mp.inertia);
     Eigen::Matrix3d axes = eig.eigenvectors();
@@ -74,8 +101,8 @@ SceneBodies::SceneBodies(SimWorld& world, const SceneTruth& scene, double object
     }
     // A support (the target's stand) is fixed to the table like furniture: mass 0 makes it static.
     const bool fixed = o.role == "support";
-    const double mass = fixed ? 0.0 : cfg.object_density * mp.volume;
-    const Eigen::Vector3d inertia = fixed ? Eigen::Vector3d::Zero() : Eigen::Vector3d((cfg.object_density * eig.eigenvalues()).cwiseMax(1e-12));
+    const double mass = fixed ? 0.0 : density * mp.volume;
+    const Eigen::Vector3d inertia = fixed ? Eigen::Vector3d::Zero() : Eigen::Vector3d((density * eig.eigenvalues()).cwiseMax(1e-12));
     btRigidBody::btRigidBodyConstructionInfo info(toBt(mass), nullptr, compound.get(), toBt(inertia));
     info.m_startWorldTransform = toBt(T_world_com);
     info.m_friction = toBt(fixed ? cfg.table_object_friction / object_friction : object_friction);

@@ -39,6 +39,12 @@ SceneTruth loadSceneTruth(const std::filesystem::path& dir) {
       const Eigen::VectorXd c = requireVector(o["params"], "colour", where + " params", 3);
       t.colour = c;
     }
+    if (o.contains("shell")) {
+      const std::string at = where + " shell";
+      t.shell = ShellTruth{requireNumber(o["shell"], "wall", at), requireNumber(o["shell"], "density", at)};
+      if (!(t.shell->wall > 0 && t.shell->wall < 0.05 && t.shell->density > 0))
+        throw InputError(at, "wall must lie in (0, 0.05) m and density be positive");
+    }
     if (t.role == "target" && !have_target) {
       s.target = s.objects.size();
       have_target = true;

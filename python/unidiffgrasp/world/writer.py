@@ -198,20 +198,21 @@ def write_scene(
         ply = shape.mesh.export(file_type="ply", encoding="binary", include_attributes=False)
         _atomic_bytes(gt_dir / mesh_file, lambda f, b=ply: f.write(b))
         _atomic_bytes(gt_dir / parts_file, lambda f, a=shape.face_part: np.save(f, a.astype(np.int32)))
-        objects.append(
-            {
-                "instance_id": o.instance_id,
-                "role": o.role,
-                "category": o.instance.category,
-                "part_names": shape.part_names,
-                "mesh": mesh_file,
-                "mesh_frame": "base",
-                "face_parts": parts_file,
-                "T_base_object": _matrix(o.T_base_object),
-                "pixels": int(np.count_nonzero(clean.instance == o.instance_id)),
-                "params": o.instance.params,
-            }
-        )
+        record = {
+            "instance_id": o.instance_id,
+            "role": o.role,
+            "category": o.instance.category,
+            "part_names": shape.part_names,
+            "mesh": mesh_file,
+            "mesh_frame": "base",
+            "face_parts": parts_file,
+            "T_base_object": _matrix(o.T_base_object),
+            "pixels": int(np.count_nonzero(clean.instance == o.instance_id)),
+            "params": o.instance.params,
+        }
+        if o.instance.shell is not None:
+            record["shell"] = {"wall": o.instance.shell[0], "density": o.instance.shell[1]}
+        objects.append(record)
     gt = {
         "type": SCENE_GT_TYPE,
         "version": SCENE_GT_VERSION,

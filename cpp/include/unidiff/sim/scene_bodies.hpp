@@ -28,6 +28,14 @@ struct MeshMassProperties {
 MeshMassProperties meshMassProperties(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
                                       const std::string& input);
 
+/// The same for a thin shell of thickness `wall` (m) over the mesh's
+/// surface (a hollow vessel meshed closed): `volume` is the wall's (area x
+/// wall), `centroid` and `inertia` the wall's, exact in the thin-wall limit
+/// (each face a uniform triangular sheet). Open meshes are fine. Throws
+/// InputError naming `input` when the surface has no area.
+MeshMassProperties shellMassProperties(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+                                       double wall, const std::string& input);
+
 class SceneBodies {
  public:
   struct Object {

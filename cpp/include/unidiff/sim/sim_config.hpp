@@ -81,7 +81,8 @@ struct SimConfig {
   /// Density of the objects (kg/m^3) times the volume their closed mesh
   /// encloses. The procedural meshes model walls (a mug's volume is its
   /// ceramic), so 400 gives light household objects (a 10 cm mug: about 50 g
-  /// of wall; a solid 8x8x10 cm box: 256 g).
+  /// of wall; a solid 8x8x10 cm box: 256 g). An object whose gt.json entry
+  /// has a "shell" (a kettle, meshed closed) is weighed as that wall instead.
   double object_density = 400.0;
   /// Coulomb friction between an object and the table. Object-finger friction
   /// is gripper.json's `friction` (0.8). Bullet multiplies the two bodies'

@@ -16,11 +16,16 @@ class ObjectInstance:
     """One drawn instance of a category, in its object frame (z up, standing on z = 0).
 
     params: the drawn shape parameters (metres, radians), recorded in the ground truth.
+    shell: (wall thickness m, density kg/m^3) when the mesh is closed but the
+        real object is a hollow vessel (a kettle with its lid on): the
+        simulator weighs that wall over the mesh's surface, not the enclosed
+        volume (None: the mesh models the walls, as a mug's does).
     """
 
     category: str
     shape: PartMesh
     params: dict[str, Any] = field(default_factory=dict)
+    shell: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)

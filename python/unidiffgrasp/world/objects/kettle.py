@@ -38,6 +38,14 @@ PLASTIC = np.array([[30, 30, 32], [230, 230, 228], [90, 90, 95]], np.uint8)
 STYLES = ("electric", "stovetop")
 
 
+# The body is meshed solid, for the camera; a real kettle is a hollow
+# vessel. The simulator weighs it as a 0.6 mm stainless-steel shell over the
+# mesh: 0.56 to 0.90 kg over Table 1's 30 kettles, an empty kettle's weight,
+# where the solid at the simulator's 400 kg/m^3 gave 0.96 to 2.33 kg.
+WALL = 0.0006  # m
+STEEL_DENSITY = 7900.0  # kg/m^3
+
+
 def body_profile(p: dict) -> np.ndarray:
     """Closed (r, z) profile: bottom fillet, wall, superelliptic shoulder to the top on the axis."""
     f, z0, Hb = p["fillet"], p["shoulder_z"], p["body_height"]
@@ -225,7 +233,7 @@ def build(p: dict) -> ObjectInstance:
     bc, pc = p["body_colour"], p["plastic_colour"]
     named = [("body", body, bc), ("body", knob, pc), ("handle", handle, pc), ("spout", spout, bc)]
     shape = combine(named, colours=[bc, pc, bc])
-    return ObjectInstance("kettle", shape, p)
+    return ObjectInstance("kettle", shape, p, shell=(WALL, STEEL_DENSITY))
 
 
 def make(rng: np.random.Generator) -> ObjectInstance:
