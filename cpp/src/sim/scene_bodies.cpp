@@ -13,55 +13,63 @@
 
 namespace unidiff {
 
-MeshMassProperties meshMassProperties(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
-                                      const std::string& input) {
-  // Each face and the origin span a signed tetrahedron; for one with vertices
-  // 0, a, b, c and volume v: integral of x x^T = v/20 (aa' + bb' + cc' + s s'), s = a + b + c.
-  double volume = 0;
+namespace {
+
+/// Sums over the faces (a, b, c) of w, w s / d1 and w / d2 (aa' + bb' + cc' + s s'), s = a + b + c, w = weight(a, b, c):
+/// the zeroth, first and second moments of whatever element each face stands for.
+struct FaceMoments {
+  double zeroth = 0;
   Eigen::Vector3d first = Eigen::Vector3d::Zero();
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+};
+
+template <class Weight>
+FaceMoments faceMoments(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles, double d1, double d2,
+                        Weight weight) {
+  FaceMoments m;
   for (Eigen::Index f = 0; f < triangles.rows(); ++f) {
     const Eigen::Vector3d a = vertices.row(triangles(f, 0)).transpose();
     const Eigen::Vector3d b = vertices.row(triangles(f, 1)).transpose();
     const Eigen::Vector3d c = vertices.row(triangles(f, 2)).transpose();
-    const double v = a.dot(b.cross(c)) / 6;
+    const double w = weight(a, b, c);
     const Eigen::Vector3d s = a + b + c;
-    volume += v;
-    first += v * s / 4;
-    second += v / 20 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+    m.zeroth += w;
+    m.first += w * s / d1;
+    m.second += w / d2 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
   }
-  if (!(volume > 0)) throw InputError(input, "mesh encloses no volume (open or inside-out)");
-  MeshMassProperties m;
-  m.volume = volume;
-  m.centroid = first / volume;
-  const Eigen::Matrix3d central = second - volume * m.centroid * m.centroid.transpose();
-  m.inertia = central.trace() * Eigen::Matrix3d::Identity() - central;
   return m;
+}
+
+/// Volume, centroid and central inertia (unit density) of a body whose moments are `scale` times `m`.
+MeshMassProperties massProperties(const FaceMoments& m, double scale) {
+  MeshMassProperties out;
+  out.volume = scale * m.zeroth;
+  out.centroid = m.first / m.zeroth;
+  const Eigen::Matrix3d central = scale * (m.second - m.zeroth * out.centroid * out.centroid.transpose());
+  out.inertia = central.trace() * Eigen::Matrix3d::Identity() - central;
+  return out;
+}
+
+}  // namespace
+
+MeshMassProperties meshMassProperties(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+                                      const std::string& input) {
+  // Each face and the origin span a signed tetrahedron; for one with vertices
+  // 0, a, b, c and volume v: integral of x = v s / 4, of x x^T = v/20 (aa' + bb' + cc' + s s').
+  const FaceMoments m = faceMoments(vertices, triangles, 4, 20,
+                                    [](const auto& a, const auto& b, const auto& c) { return a.dot(b.cross(c)) / 6; });
+  if (!(m.zeroth > 0)) throw InputError(input, "mesh encloses no volume (open or inside-out)");
+  return massProperties(m, 1.0);
 }
 
 MeshMassProperties shellMassProperties(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
                                        double wall, const std::string& input) {
-  // A uniform triangle a, b, c of area A: integral of x = A s / 3, of x x^T = A/12 (aa' + bb' + cc' + s s'), s = a + b + c.
-  double area = 0;
-  Eigen::Vector3d first = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
-  for (Eigen::Index f = 0; f < triangles.rows(); ++f) {
-    const Eigen::Vector3d a = vertices.row(triangles(f, 0)).transpose();
-    const Eigen::Vector3d b = vertices.row(triangles(f, 1)).transpose();
-    const Eigen::Vector3d c = vertices.row(triangles(f, 2)).transpose();
-    const double A = (b - a).cross(c - a).norm() / 2;
-    const Eigen::Vector3d s = a + b + c;
-    area += A;
-    first += A * s / 3;
-    second += A / 12 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
-  }
-  if (!(area > 0 && wall > 0)) throw InputError(input, "shell has no area or no wall thickness");
-  MeshMassProperties m;
-  m.volume = wall * area;
-  m.centroid = first / area;
-  const Eigen::Matrix3d central = wall * (second - area * m.centroid * m.centroid.transpose());
-  m.inertia = central.trace() * Eigen::Matrix3d::Identity() - central;
-  return m;
+  // A uniform triangle of area A: integral of x = A s / 3, of x x^T = A/12 (aa' + bb' + cc' + s s').
+  const FaceMoments m = faceMoments(vertices, triangles, 3, 12, [](const auto& a, const auto& b, const auto& c) {
+    return (b - a).cross(c - a).norm() / 2;
+  });
+  if (!(m.zeroth > 0 && wall > 0)) throw InputError(input, "shell has no area or no wall thickness");
+  return massProperties(m, wall);
 }
 
 SceneBodies::SceneBodies(SimWorld& world, const SceneTruth& scene, double object_friction) : world_(world) {
