@@ -15,14 +15,14 @@ namespace unidiff {
 
 namespace {
 
-/// Sums over the faces (a, b, c) of w, w s / d1 and w / d2 (aa' + bb' + cc' + s s'), s = a + b + c, w = weight(a, b, c):
-/// the zeroth, first and second moments of whatever element each face stands for.
+/// The zeroth, first and second moments of a mesh's faces, each face standing for an element (a tetrahedron, a sheet).
 struct FaceMoments {
   double zeroth = 0;
   Eigen::Vector3d first = Eigen::Vector3d::Zero();
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
 };
 
+/// Sums over the faces (a, b, c) of w, w s / d1 and w / d2 (aa' + bb' + cc' + s s'), s = a + b + c, w = weight(a, b, c).
 template <class Weight>
 FaceMoments faceMoments(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles, double d1, double d2,
                         Weight weight) {
