@@ -137,3 +137,12 @@ def test_rig_matches_design():
     c = rig.camera
     assert (c.fx, c.fy, c.cx, c.cy, c.width, c.height) == (910.0, 910.0, 640.0, 360.0, 1280, 720)
     assert rig.table_top_z == pytest.approx(-0.15)
+
+
+def test_a_message_error_survives_pickling_as_a_benchmark_worker_sends_it():
+    import pickle
+
+    e = pickle.loads(pickle.dumps(MessageError("scene/gt/gt.json", "missing required field 'table'")))
+    assert isinstance(e, MessageError)
+    assert (e.source, e.what) == ("scene/gt/gt.json", "missing required field 'table'")
+    assert str(e) == "scene/gt/gt.json: missing required field 'table'"

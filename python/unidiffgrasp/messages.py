@@ -35,6 +35,9 @@ class MessageError(ValueError):
         self.source = source
         self.what = what
 
+    def __reduce__(self):  # pickled with both fields, so a benchmark worker's error reaches the pool intact
+        return (type(self), (self.source, self.what))
+
 
 # ----------------------------------------------------------------------------- helpers
 
