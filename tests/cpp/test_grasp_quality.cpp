@@ -197,7 +197,7 @@ TEST(PlaceBetweenPads, AnOffCentreGraspIsMovedUntilThePlateSitsMidwayBetweenTheP
   EXPECT_NEAR(span->second, 0.022, 1e-6);
   // At most 10 mm: nothing moves (the first is 16 mm off, the second centred).
   std::vector<Candidate> capped = c;
-  EXPECT_EQ(placeBetweenPads(capped, gripper, scene, seen, above, centring(0.010)), 0);
+  EXPECT_EQ(placeBetweenPads(capped, gripper, scene, seen, above, centring(0.010)).moved, 0);
   EXPECT_TRUE(capped[0].T_base_grasp.isApprox(c[0].T_base_grasp));
   // At most 20 mm: the first moves onto the plate's mid-plane, turning not
   // at all. The third sees only the near face (the far one is in its pad), at
@@ -207,7 +207,7 @@ TEST(PlaceBetweenPads, AnOffCentreGraspIsMovedUntilThePlateSitsMidwayBetweenTheP
   by_default.max_shift = 0.020;
   for (const PadPlacementConfig& cfg : {centring(0.020), by_default}) {
     std::vector<Candidate> moved = c;
-    EXPECT_EQ(placeBetweenPads(moved, gripper, scene, seen, above, cfg), 2);
+    EXPECT_EQ(placeBetweenPads(moved, gripper, scene, seen, above, cfg).moved, 2);
     EXPECT_NEAR(moved[0].T_base_grasp.translation().y(), 0.0, 1e-6);
     EXPECT_TRUE(moved[0].T_base_grasp.linear().isApprox(c[0].T_base_grasp.linear()));
     EXPECT_NEAR(moved[1].T_base_grasp.translation().y(), 0.0, 1e-6);
@@ -218,10 +218,10 @@ TEST(PlaceBetweenPads, AnOffCentreGraspIsMovedUntilThePlateSitsMidwayBetweenTheP
   // third are on it and would leave it, so they stay.
   std::vector<Candidate> kept = c;
   const auto beside_the_plate = [](const Isometry3& T) { return T.translation().y() > 0.010; };
-  EXPECT_EQ(placeBetweenPads(kept, gripper, scene, seen, above, centring(0.020), beside_the_plate), 0);
+  EXPECT_EQ(placeBetweenPads(kept, gripper, scene, seen, above, centring(0.020), beside_the_plate).moved, 0);
   for (std::size_t i = 0; i < c.size(); ++i) EXPECT_TRUE(kept[i].T_base_grasp.isApprox(c[i].T_base_grasp));
   std::vector<Candidate> off = c;
-  EXPECT_EQ(placeBetweenPads(off, gripper, scene, seen, above, centring(0.0)), 0);
+  EXPECT_EQ(placeBetweenPads(off, gripper, scene, seen, above, centring(0.0)).moved, 0);
 }
 
 TEST(PlaceBetweenPads, ASlabSeenFromOneFaceGivesTheUnseenSideTheRestOfTheOpening) {
@@ -252,7 +252,7 @@ TEST(PlaceBetweenPads, ASlabSeenFromOneFaceGivesTheUnseenSideTheRestOfTheOpening
   // Centring puts the seen face and its shadow (y = -9 .. 6 mm) midway: the
   // far pad's face at -30.4 mm, its body in the unseen back face.
   std::vector<Candidate> centred = c;
-  EXPECT_EQ(placeBetweenPads(centred, gripper, view, seen, camera, centring(0.015)), 1);
+  EXPECT_EQ(placeBetweenPads(centred, gripper, view, seen, camera, centring(0.015)).moved, 1);
   EXPECT_NEAR(centred[0].T_base_grasp.translation().y(), -0.0015, 5e-4);
   EXPECT_TRUE(truth.collides(centred[0].T_base_grasp, gripper.widthMax()));
 
@@ -260,15 +260,116 @@ TEST(PlaceBetweenPads, ASlabSeenFromOneFaceGivesTheUnseenSideTheRestOfTheOpening
   // beyond the seen face (its face at y = 12 mm, the centre 28.85 mm below),
   // and the far pad has 11.7 mm to spare below the true back face.
   std::vector<Candidate> placed = c;
-  EXPECT_EQ(placeBetweenPads(placed, gripper, view, seen, camera, PadPlacementConfig{}), 1);
+  EXPECT_EQ(placeBetweenPads(placed, gripper, view, seen, camera, PadPlacementConfig{}).moved, 1);
   EXPECT_NEAR(placed[0].T_base_grasp.translation().y(), 0.012 - gripper.widthMax() / 2, 1e-6);
   EXPECT_TRUE(placed[0].T_base_grasp.linear().isApprox(c[0].T_base_grasp.linear()));
   EXPECT_FALSE(truth.collides(placed[0].T_base_grasp, gripper.widthMax()));
 
   // Seen from above the approach, the same grasp is centred.
   std::vector<Candidate> from_above = c;
-  EXPECT_EQ(placeBetweenPads(from_above, gripper, view, seen, Eigen::Vector3d(0, 0, 1.0), PadPlacementConfig{}), 1);
+  EXPECT_EQ(placeBetweenPads(from_above, gripper, view, seen, Eigen::Vector3d(0, 0, 1.0), PadPlacementConfig{}).moved, 1);
   EXPECT_TRUE(from_above[0].T_base_grasp.isApprox(centred[0].T_base_grasp));
+}
+
+namespace {
+/// The surface of a bar lying along base x (20 cm long), `width` across (y)
+/// and 12 mm tall, centred on the origin, every 1 mm.
+std::vector<Eigen::Vector3d> barAlongX(double width) {
+  std::vector<Eigen::Vector3d> out;
+  for (double x = -0.1; x <= 0.1 + 1e-9; x += 0.001) {
+    for (double y = -width / 2; y <= width / 2 + 1e-9; y += 0.001)
+      for (double z : {-0.006, 0.006}) out.emplace_back(x, y, z);
+    for (double z = -0.006; z <= 0.006 + 1e-9; z += 0.001)
+      for (double y : {-width / 2, width / 2}) out.emplace_back(x, y, z);
+  }
+  return out;
+}
+/// acrossThePlate(0) (top-down, closing along base y: square to a bar along
+/// x) turned about its approach axis by `deg` degrees.
+Isometry3 topDownTurned(double deg) {
+  return acrossThePlate(0.0).T_base_grasp * Isometry3(Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitZ()));
+}
+}  // namespace
+
+TEST(NarrowestTurn, APinchAcrossABarAtAnAngleIsTurnedSquareToIt) {
+  const GripperModel gripper = GripperModel::loadDefault();
+  const std::vector<Eigen::Vector3d> bar = barAlongX(0.020);
+  const double min_extent = gripper.widthMin() + 0.002;
+  for (double deg : {40.0, -25.0, 55.0}) {
+    const Isometry3 T = topDownTurned(deg);
+    ASSERT_GT(*closingExtent(gripper, bar, T), 0.035) << deg;  // the pads would meet the bar's edges far apart
+    const auto turned = narrowestTurn(gripper, bar, T, PadPlacementConfig{}, min_extent);
+    ASSERT_TRUE(turned) << deg;
+    // Square to the bar again (to the 5 degree step), the approach and the centre where they were.
+    EXPECT_GT(std::abs(turned->linear().col(1).dot(Eigen::Vector3d::UnitY())), std::cos(2.5 * M_PI / 180)) << deg;
+    EXPECT_TRUE(turned->linear().col(2).isApprox(T.linear().col(2), 1e-12));
+    EXPECT_TRUE((*turned * gripper.graspCentre()).isApprox(T * gripper.graspCentre(), 1e-12));
+    EXPECT_NEAR(*closingExtent(gripper, bar, *turned), 0.020, 1e-6) << deg;
+  }
+  // Beyond the largest turn (60 degrees by default), the best it can do: 60 of the 70.
+  const auto part_way = narrowestTurn(gripper, bar, topDownTurned(70), PadPlacementConfig{}, min_extent);
+  ASSERT_TRUE(part_way);
+  EXPECT_NEAR(std::abs(part_way->linear().col(1).dot(Eigen::Vector3d::UnitY())), std::cos(10 * M_PI / 180), 1e-9);
+  PadPlacementConfig off;
+  off.max_turn_deg = 0;
+  EXPECT_FALSE(narrowestTurn(gripper, bar, topDownTurned(40), off, min_extent));
+}
+
+TEST(NarrowestTurn, LeavesASquarePinchARoundPartAndABarTooThinToSqueeze) {
+  const GripperModel gripper = GripperModel::loadDefault();
+  const double min_extent = gripper.widthMin() + 0.002;
+  // Square already: turning only widens it.
+  EXPECT_FALSE(narrowestTurn(gripper, barAlongX(0.020), topDownTurned(0), PadPlacementConfig{}, min_extent));
+  // Within the 3 mm that a turn must gain: 20 mm square, 22.2 mm at 3 degrees
+  // off (the pads are 42 mm wide: 20 / cos 3 + 42 tan 3); 23.7 mm at 5 degrees is turned.
+  EXPECT_FALSE(narrowestTurn(gripper, barAlongX(0.020), topDownTurned(3), PadPlacementConfig{}, min_extent));
+  EXPECT_TRUE(narrowestTurn(gripper, barAlongX(0.020), topDownTurned(5), PadPlacementConfig{}, min_extent));
+  // An upright cylinder 30 mm across, seen all round: as wide every way.
+  std::vector<Eigen::Vector3d> cylinder;
+  for (int k = 0; k < 360; ++k)
+    for (double z = -0.03; z <= 0.03 + 1e-9; z += 0.002)
+      cylinder.emplace_back(0.015 * std::cos(k * M_PI / 180), 0.015 * std::sin(k * M_PI / 180), z);
+  EXPECT_FALSE(narrowestTurn(gripper, cylinder, topDownTurned(30), PadPlacementConfig{}, min_extent));
+  // A bar 12 mm across: square, the pads would close on it without squeezing
+  // (they close to 16 mm), so a pinch at 50 degrees is not turned to a
+  // narrower angle that still squeezes.
+  EXPECT_FALSE(narrowestTurn(gripper, barAlongX(0.012), topDownTurned(50), PadPlacementConfig{}, min_extent));
+  // No point between the pads: nothing to turn to.
+  EXPECT_FALSE(narrowestTurn(gripper, {}, topDownTurned(40), PadPlacementConfig{}, min_extent));
+}
+
+TEST(PlaceBetweenPads, TakesACandidatesTurnOnlyWhereTheTurnedGripperIsClear) {
+  const GripperModel gripper = GripperModel::loadDefault();
+  const GripperCollisionModel model(gripper);
+  const std::vector<Eigen::Vector3d> bar = barAlongX(0.020);
+  Candidate c{topDownTurned(40), 0.0, 0.0};
+  c.turn = narrowestTurn(gripper, bar, c.T_base_grasp, PadPlacementConfig{}, gripper.widthMin() + 0.002);
+  ASSERT_TRUE(c.turn);
+  pcl::PointCloud<pcl::PointXYZ> seen;
+  for (const auto& p : bar) seen.push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
+  const Eigen::Vector3d above(0, 0, 1.0);
+  std::vector<Candidate> clear = {c};
+  const Placed placed = placeBetweenPads(clear, gripper, CloudCollider(model, seen, CollisionConfig{}), bar, above,
+                                         PadPlacementConfig{});
+  EXPECT_EQ(placed.turned, 1);
+  EXPECT_TRUE(clear[0].T_base_grasp.isApprox(*c.turn, 1e-9));  // centred already: it does not move
+  EXPECT_EQ(placed.moved, 0);
+  // A post where the turned +y pad would be (its centre, base frame), and
+  // nowhere near the gripper as sampled: the candidate stays as it was.
+  const Eigen::Vector3d pad = *c.turn * Eigen::Vector3d(0, gripper.widthMax() / 2 + 0.003, -0.0185);
+  ASSERT_FALSE(CloudCollider(model, [&] {
+                 pcl::PointCloud<pcl::PointXYZ> post;
+                 post.push_back(pcl::PointXYZ(float(pad.x()), float(pad.y()), float(pad.z())));
+                 return post;
+               }(), CollisionConfig{}).collides(c.T_base_grasp, gripper.widthMax()));
+  pcl::PointCloud<pcl::PointXYZ> with_post = seen;
+  for (int k = 0; k < 5; ++k) with_post.push_back(pcl::PointXYZ(float(pad.x()), float(pad.y()), float(pad.z() + 0.002 * k)));
+  std::vector<Candidate> blocked = {c};
+  EXPECT_EQ(placeBetweenPads(blocked, gripper, CloudCollider(model, with_post, CollisionConfig{}), bar, above,
+                             PadPlacementConfig{})
+                .turned,
+            0);
+  EXPECT_TRUE(blocked[0].T_base_grasp.linear().isApprox(c.T_base_grasp.linear(), 1e-12));
 }
 
 TEST(PlaceBetweenPads, RejectsNegativeOrNonFiniteSettings) {
@@ -276,7 +377,10 @@ TEST(PlaceBetweenPads, RejectsNegativeOrNonFiniteSettings) {
   EXPECT_NO_THROW(ok.validate());
   for (auto bad : {+[](PadPlacementConfig& c) { c.max_shift = -0.01; },
                    +[](PadPlacementConfig& c) { c.seen_side_cos = 1.5; },
-                   +[](PadPlacementConfig& c) { c.seen_clearance = std::nan(""); }}) {
+                   +[](PadPlacementConfig& c) { c.seen_clearance = std::nan(""); },
+                   +[](PadPlacementConfig& c) { c.max_turn_deg = 200; },
+                   +[](PadPlacementConfig& c) { c.turn_step_deg = 0; },
+                   +[](PadPlacementConfig& c) { c.min_narrowing = -0.001; }}) {
     PadPlacementConfig c;
     bad(c);
     EXPECT_THROW(c.validate(), InputError);

@@ -42,7 +42,8 @@ std::vector<Eigen::Vector3d> finitePoints(const Cloud& c) {
 /// The scene points that a candidate's open gripper may reach or hold: those
 /// within 1 cm and `reach` (how far a candidate may still move) of the
 /// bounding box of one of its boxes or of the closing region between its
-/// pads (placeBetweenPads reads what lies there), swept `approach` back
+/// pads (placeBetweenPads reads what lies there), as sampled and as turned
+/// (Candidate::turn), swept `approach` back
 /// along its -z (the checked approach), found through a grid of
 /// 2 cm cells. No other point can collide, and the collider is built on far
 /// fewer points: one bounding box over all the candidates held 144k of the
@@ -61,14 +62,17 @@ Cloud cropToGrippers(const Cloud& scene, const std::vector<Candidate>& candidate
   std::vector<Eigen::AlignedBox3d> boxes;
   Eigen::AlignedBox3d all;
   for (const Candidate& c : candidates) {
-    for (const auto& box_corners : corners) {
-      Eigen::AlignedBox3d box;
-      for (const Eigen::Vector3d& p : box_corners) {  // at the grasp and at the start of its approach
-        box.extend(c.T_base_grasp * p);
-        box.extend(c.T_base_grasp * Eigen::Vector3d(p - approach * Eigen::Vector3d::UnitZ()));
+    for (const Isometry3* T : {&c.T_base_grasp, c.turn ? &*c.turn : nullptr}) {
+      if (!T) continue;
+      for (const auto& box_corners : corners) {
+        Eigen::AlignedBox3d box;
+        for (const Eigen::Vector3d& p : box_corners) {  // at the grasp and at the start of its approach
+          box.extend(*T * p);
+          box.extend(*T * Eigen::Vector3d(p - approach * Eigen::Vector3d::UnitZ()));
+        }
+        boxes.emplace_back(box.min() - grow, box.max() + grow);
+        all.extend(boxes.back());
       }
-      boxes.emplace_back(box.min() - grow, box.max() + grow);
-      all.extend(boxes.back());
     }
   }
   Cloud out;
@@ -210,6 +214,8 @@ GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vect
     }
     Candidate c{a.T_base_grasp, a.energy, guided ? s.energy_part[i] : 0.0};
     c.sample = i;
+    c.turn = narrowestTurn(gripper(), object, c.T_base_grasp, cfg.selection.placement,
+                           gripper().widthMin() + cfg.selection.min_squeeze);
     out.candidates.push_back(c);
   }
   return out;
@@ -228,7 +234,7 @@ std::optional<CollisionGuard> GraspPlanner::collisionGuard(const GroundedScene& 
   return CollisionGuard(guardedPoints(g.scene, object, shadow), gripper(), norm, cfg.diffusion.collision);
 }
 
-int GraspPlanner::place(Sampled& s, const EnergyCloud& P, const CloudCollider& occupied,
+Placed GraspPlanner::place(Sampled& s, const EnergyCloud& P, const CloudCollider& occupied,
                         const std::vector<Eigen::Vector3d>& object, const Normalisation& norm, const Camera& camera,
                         const PlannerConfig& cfg) const {
   const float scale = static_cast<float>(energy_.info().scale_m);
@@ -277,7 +283,7 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   const std::vector<Candidate>& candidates = s.candidates;
   const CloudCollider scene = occupiedSpace(collision_model_, g.scene, shadow, candidates, cfg);
   timer.mark("scene_collider");
-  const int centred = place(s, P, scene, object, norm, camera, cfg);
+  const Placed placed = place(s, P, scene, object, norm, camera, cfg);
   if (cfg.method == GraspMethod::PartGuided) {  // the risks selectSingleArm orders by
     const std::vector<Eigen::Vector3d> part = finitePoints(g.parts.front());
     const std::vector<Eigen::Vector3d> rest = offPartPoints(object, part, cfg.selection.off_part_gap);
@@ -302,7 +308,8 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   r.candidates.emplace_back("on_part", s.on_part);
   r.candidates.emplace_back(on_part_only ? "on_part_squeezed" : "squeezed",
                             static_cast<long long>(candidates.size()));
-  r.candidates.emplace_back("centred", centred);
+  r.candidates.emplace_back("turned", placed.turned);
+  r.candidates.emplace_back("centred", placed.moved);
   r.candidates.emplace_back("collision_free", sel.collision_free);
   r.candidates.emplace_back("ik_tried", sel.ik_tried);
   r.candidates.emplace_back("chosen", sel.chosen ? 1 : 0);
@@ -357,7 +364,7 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   both.insert(both.end(), right.candidates.begin(), right.candidates.end());
   const CloudCollider scene = occupiedSpace(collision_model_, g.scene, shadow, both, cfg);
   timer.mark("scene_collider");
-  const int centred = place(left, P, scene, object, norm, camera, cfg) + place(right, P, scene, object, norm, camera, cfg);
+  const Placed placed[] = {place(left, P, scene, object, norm, camera, cfg), place(right, P, scene, object, norm, camera, cfg)};
   timer.mark("centring");
   const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links, &gripper());
   timer.mark("arm_collider");
@@ -380,7 +387,8 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
     r.candidates.emplace_back(side + ".ik_tried", funnels[a].second->ik_tried);
     r.candidates.emplace_back(side + ".reachable", funnels[a].second->reachable);
   }
-  r.candidates.emplace_back("centred", centred);
+  r.candidates.emplace_back("turned", placed[0].turned + placed[1].turned);
+  r.candidates.emplace_back("centred", placed[0].moved + placed[1].moved);
   r.candidates.emplace_back("pairs", sel.pairs.pairs);
   r.candidates.emplace_back("pairs_visited", sel.pairs.visited);
   r.candidates.emplace_back("pairs_arms_meet", sel.pairs.arms_meet);

@@ -86,6 +86,12 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
        "a closing axis this aligned (cos) with the camera ray has a seen and an unseen pad (0 = always centre)");
   adds("seen-clearance", cfg.selection.placement.seen_clearance,
        "m; there, the seen-side pad is put this far from the seen surface, the rest of the opening left to the unseen side");
+  adds("max-turn", cfg.selection.placement.max_turn_deg,
+       "degrees; before that, grasps turn about their approach axis by at most this to where what lies between "
+       "their pads is narrowest (0 = off)");
+  adds("turn-step", cfg.selection.placement.turn_step_deg, "degrees; the turns tried are the multiples of this");
+  adds("min-narrowing", cfg.selection.placement.min_narrowing,
+       "m; a grasp turns only when that narrows what lies between its pads by at least this");
   adds("on-part-only", cfg.selection.on_part_only,
        "part-guided single-arm: keep only grasps whose centre lands on Pt (0/1)");
   adds("part-clearance", cfg.selection.part_clearance,

@@ -157,19 +157,75 @@ std::optional<double> closingExtent(const GripperModel& gripper, const std::vect
   return span->second - span->first;
 }
 
+std::optional<Isometry3> narrowestTurn(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& object,
+                                       const Isometry3& T_base_grasp, const PadPlacementConfig& cfg, double min_extent) {
+  if (!(cfg.max_turn_deg > 0 && cfg.turn_step_deg > 0)) return std::nullopt;
+  const Eigen::AlignedBox3d region = gripper.closingRegion();
+  if (!region.sizes().allFinite()) return std::nullopt;
+  // Turning about z moves no point's z or distance from the axis, so the
+  // points that can enter the region at some turn are those within its
+  // xy half-diagonal of the axis and within its z range: gathered once.
+  const double reach2 = region.max().head<2>().cwiseMax(-region.min().head<2>()).squaredNorm();
+  const Isometry3 T_grasp_base = T_base_grasp.inverse();
+  std::vector<Eigen::Vector3d> near;
+  for (const Eigen::Vector3d& p : object) {
+    const Eigen::Vector3d q = T_grasp_base * p;
+    if (q.z() >= region.min().z() && q.z() <= region.max().z() && q.head<2>().squaredNorm() <= reach2) near.push_back(q);
+  }
+  // closingSpan's extent in the frame turned by a (grasp frame: Rz(a)).
+  const auto extent = [&](double a) -> std::optional<double> {
+    const double c = std::cos(a), s = std::sin(a);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Eigen::Vector3d& q : near) {
+      const double x = c * q.x() + s * q.y(), y = -s * q.x() + c * q.y();
+      if (x < region.min().x() || x > region.max().x() || y < region.min().y() || y > region.max().y()) continue;
+      lo = std::min(lo, y);
+      hi = std::max(hi, y);
+    }
+    if (!(hi >= lo)) return std::nullopt;
+    return hi - lo;
+  };
+  const std::optional<double> as_sampled = extent(0.0);
+  if (!as_sampled) return std::nullopt;
+  double best_angle = 0, best = *as_sampled;
+  const int steps = static_cast<int>(std::floor(cfg.max_turn_deg / cfg.turn_step_deg + 1e-9));
+  const double step = cfg.turn_step_deg * M_PI / 180.0;
+  for (int k = 1; k <= steps; ++k) {
+    for (const double a : {k * step, -k * step}) {
+      const std::optional<double> e = extent(a);
+      if (e && *e < best) std::tie(best, best_angle) = std::make_pair(*e, a);
+    }
+  }
+  if (best_angle == 0 || *as_sampled - best < cfg.min_narrowing || best < min_extent) return std::nullopt;
+  return T_base_grasp * Isometry3(Eigen::AngleAxisd(best_angle, Eigen::Vector3d::UnitZ()));
+}
+
 void PadPlacementConfig::validate() const {
   if (!(std::isfinite(max_shift) && max_shift >= 0))
     throw InputError("PadPlacementConfig.max_shift", "must be a finite length >= 0 m");
+  if (!(max_turn_deg >= 0 && max_turn_deg <= 180))
+    throw InputError("PadPlacementConfig.max_turn_deg", "must be an angle in [0, 180] degrees");
+  if (!(std::isfinite(turn_step_deg) && turn_step_deg > 0))
+    throw InputError("PadPlacementConfig.turn_step_deg", "must be a finite angle > 0 degrees");
+  if (!(std::isfinite(min_narrowing) && min_narrowing >= 0))
+    throw InputError("PadPlacementConfig.min_narrowing", "must be a finite length >= 0 m");
   if (!(seen_side_cos >= 0 && seen_side_cos <= 1))
     throw InputError("PadPlacementConfig.seen_side_cos", "must lie in [0, 1]");
   if (!(std::isfinite(seen_clearance) && seen_clearance >= 0))
     throw InputError("PadPlacementConfig.seen_clearance", "must be a finite length >= 0 m");
 }
 
-int placeBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gripper, const CloudCollider& occupied,
-                     const std::vector<Eigen::Vector3d>& seen, const Eigen::Vector3d& camera_centre,
-                     const PadPlacementConfig& cfg, const std::function<bool(const Isometry3&)>& on_target) {
-  if (!(cfg.max_shift > 0)) return 0;
+Placed placeBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gripper, const CloudCollider& occupied,
+                        const std::vector<Eigen::Vector3d>& seen, const Eigen::Vector3d& camera_centre,
+                        const PadPlacementConfig& cfg, const std::function<bool(const Isometry3&)>& on_target) {
+  Placed count;
+  for (Candidate& c : candidates) {
+    if (c.turn && !sceneCheck(occupied, *c.turn, gripper.pregraspDistance())) {
+      c.T_base_grasp = *c.turn;
+      ++count.turned;
+    }
+  }
+  if (!(cfg.max_shift > 0)) return count;
   const double pad_face = gripper.widthMax() / 2;  // |y| of the open pads' faces
   // The grasp moved by `shift` along its y, if that is allowed, clear, and
   // still on the target when `stay` (it was there).
@@ -181,7 +237,6 @@ int placeBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gri
     if (occupied.collides(T, gripper.widthMax())) return std::nullopt;
     return T;
   };
-  int count = 0;
   for (Candidate& c : candidates) {
     const bool stay = on_target && on_target(c.T_base_grasp);
     std::optional<Isometry3> placed;
@@ -201,7 +256,7 @@ int placeBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gri
     }
     if (!placed) continue;
     c.T_base_grasp = *placed;
-    ++count;
+    ++count.moved;
   }
   return count;
 }

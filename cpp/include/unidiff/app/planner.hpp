@@ -51,7 +51,9 @@ class GraspPlanner {
   /// The samples of one target region (part-guided, or unconstrained for the
   /// baselines) in the base frame, and the candidates: those whose pads
   /// squeeze some of the observed `object` (squeezes()) and, with
-  /// `on_target_only`, whose centre lands on `target` (landsOnPart). With a
+  /// `on_target_only`, whose centre lands on `target` (landsOnPart), each
+  /// with the turn about its approach axis that narrows what lies between
+  /// its pads (narrowestTurn, Candidate::turn). With a
   /// `table` that the object stands on, sampling keeps the grippers above it
   /// (SupportPlaneGuard, cfg.diffusion.support).
   struct Sampled {
@@ -62,9 +64,9 @@ class GraspPlanner {
     long on_part = 0;
     EnergyCloud target;  ///< the region's Pt as the energy reads it
   };
-  /// Moves the candidates between their pads (placeBetweenPads) without
-  /// moving one that lands on its region off it.
-  int place(Sampled& s, const EnergyCloud& P, const CloudCollider& occupied, const std::vector<Eigen::Vector3d>& object,
+  /// Turns and moves the candidates between their pads (placeBetweenPads)
+  /// without moving one that lands on its region off it.
+  Placed place(Sampled& s, const EnergyCloud& P, const CloudCollider& occupied, const std::vector<Eigen::Vector3d>& object,
             const Normalisation& norm, const Camera& camera, const PlannerConfig& cfg) const;
   Sampled sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object, const Cloud& target,
                  const std::optional<Plane>& table, const Normalisation& norm, const PlannerConfig& cfg,

@@ -34,9 +34,21 @@ struct PadPlacementConfig {
   /// lost a finger in the lift; Table 2's GSR was 0.50 at 0.5, 0.55 at 0.8.
   double seen_side_cos = 0.8;
   double seen_clearance = 0.006;  ///< m
+  /// degrees; before that move, a candidate may turn about its approach axis
+  /// (grasp z, through the grasp centre) by at most this much (0 = off), to
+  /// where what lies between its pads is narrowest (narrowestTurn): a pinch
+  /// across a bar at an angle closes on the bar's corners and twists it out of
+  /// the pads (Table 1's pliers: every grasp wider than 40 mm across a 17 to
+  /// 22 mm grip failed, 5 of 5), and the energy has learned no rotation about
+  /// that axis (README, "The grasp energy").
+  double max_turn_deg = 60;
+  double turn_step_deg = 5;  ///< the turns tried are the multiples of this up to max_turn_deg
+  /// m; a candidate turns only when that narrows what lies between its pads
+  /// by at least this (a round or blob-like part stays as it was sampled).
+  double min_narrowing = 0.003;
 
-  /// Throws InputError naming the field when a length is negative or not
-  /// finite, or the cosine is outside [0, 1].
+  /// Throws InputError naming the field when a length or angle is negative
+  /// or not finite, or the cosine is outside [0, 1].
   void validate() const;
 };
 
@@ -139,6 +151,9 @@ struct Candidate {
   /// m^2; the larger of its pads' first-touch patches (largestPatchArea), where that was measured
   double patch_area = std::numeric_limits<double>::infinity();
   std::size_t sample = 0;  ///< index of the sample it came from (the planner's Sampled::all)
+  /// narrowestTurn of its pose, proposed before the scene's collider is built
+  /// (which must cover it); placeBetweenPads takes it where it is clear.
+  std::optional<Isometry3> turn = std::nullopt;
 };
 
 struct ArmSolution {
@@ -204,7 +219,19 @@ std::optional<double> closingExtent(const GripperModel& gripper, const std::vect
 /// gripper's range; the open width when no point lies there.
 double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp);
 
-/// Each candidate moved along its closing axis (grasp y), when that moves it
+/// `T_base_grasp` turned about its approach axis (grasp z, which passes
+/// through the grasp centre, so the centre stays where it is) by the multiple
+/// of cfg.turn_step_deg within cfg.max_turn_deg that makes the closingExtent of
+/// `object` smallest; nullopt when that narrows it by less than
+/// cfg.min_narrowing or leaves less than `min_extent` between the pads (the
+/// narrowest way across does not squeeze: a turn to a wider way would pinch
+/// at an angle again), or when no point lies between the pads.
+std::optional<Isometry3> narrowestTurn(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& object,
+                                       const Isometry3& T_base_grasp, const PadPlacementConfig& cfg, double min_extent);
+
+/// Each candidate first takes its `turn` when it has one and the turned
+/// gripper is clear of `occupied` at the grasp and on its approach
+/// (sceneCheck); then it is moved along its closing axis (grasp y), when that moves it
 /// at most cfg.max_shift and the moved gripper is clear of `occupied` (the
 /// scene and the camera's shadow); otherwise it stays. An off-centre grasp
 /// has one pad at the surface it saw and the other a few millimetres into
@@ -216,8 +243,11 @@ double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector
 /// move is not allowed, what lies between the pads in `occupied` is centred.
 /// With `on_target`, a candidate on its target may only move where it still
 /// is (a grasp at a handle's root is not moved onto the body). Returns how
-/// many moved.
-int placeBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gripper, const CloudCollider& occupied,
+/// many turned and how many moved.
+struct Placed {
+  int turned = 0, moved = 0;
+};
+Placed placeBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gripper, const CloudCollider& occupied,
                      const std::vector<Eigen::Vector3d>& seen, const Eigen::Vector3d& camera_centre,
                      const PadPlacementConfig& cfg,
                      const std::function<bool(const Isometry3& T_base_grasp)>& on_target = nullptr);
