@@ -295,7 +295,7 @@ TEST(NarrowestTurn, APinchAcrossABarAtAnAngleIsTurnedSquareToIt) {
   const GripperModel gripper = GripperModel::loadDefault();
   const std::vector<Eigen::Vector3d> bar = barAlongX(0.020);
   const double min_extent = gripper.widthMin() + 0.002;
-  for (double deg : {40.0, -25.0, 55.0}) {
+  for (double deg : {40.0, -25.0, 55.0, 85.0}) {
     const Isometry3 T = topDownTurned(deg);
     ASSERT_GT(*closingExtent(gripper, bar, T), 0.035) << deg;  // the pads would meet the bar's edges far apart
     const auto turned = narrowestTurn(gripper, bar, T, PadPlacementConfig{}, min_extent);
@@ -306,8 +306,10 @@ TEST(NarrowestTurn, APinchAcrossABarAtAnAngleIsTurnedSquareToIt) {
     EXPECT_TRUE((*turned * gripper.graspCentre()).isApprox(T * gripper.graspCentre(), 1e-12));
     EXPECT_NEAR(*closingExtent(gripper, bar, *turned), 0.020, 1e-6) << deg;
   }
-  // Beyond the largest turn (60 degrees by default), the best it can do: 60 of the 70.
-  const auto part_way = narrowestTurn(gripper, bar, topDownTurned(70), PadPlacementConfig{}, min_extent);
+  // Beyond the largest turn, the best it can do: 60 of the 70.
+  PadPlacementConfig sixty;
+  sixty.max_turn_deg = 60;
+  const auto part_way = narrowestTurn(gripper, bar, topDownTurned(70), sixty, min_extent);
   ASSERT_TRUE(part_way);
   EXPECT_NEAR(std::abs(part_way->linear().col(1).dot(Eigen::Vector3d::UnitY())), std::cos(10 * M_PI / 180), 1e-9);
   PadPlacementConfig off;

@@ -40,8 +40,10 @@ struct PadPlacementConfig {
   /// across a bar at an angle closes on the bar's corners and twists it out of
   /// the pads (Table 1's pliers: every grasp wider than 40 mm across a 17 to
   /// 22 mm grip failed, 5 of 5), and the energy has learned no rotation about
-  /// that axis (README, "The grasp energy").
-  double max_turn_deg = 60;
+  /// that axis (README, "The grasp energy"). 90 degrees reaches every way
+  /// across (the pads are symmetric under a half turn): Table 1's pliers
+  /// lifted 24 of 30 with 90, 22 with 60, 18 without.
+  double max_turn_deg = 90;
   double turn_step_deg = 5;  ///< the turns tried are the multiples of this up to max_turn_deg
   /// m; a candidate turns only when that narrows what lies between its pads
   /// by at least this (a round or blob-like part stays as it was sampled).
