@@ -235,8 +235,8 @@ std::optional<CollisionGuard> GraspPlanner::collisionGuard(const GroundedScene& 
 }
 
 Placed GraspPlanner::place(Sampled& s, const EnergyCloud& P, const CloudCollider& occupied,
-                        const std::vector<Eigen::Vector3d>& object, const Normalisation& norm, const Camera& camera,
-                        const PlannerConfig& cfg) const {
+                           const std::vector<Eigen::Vector3d>& object, const Normalisation& norm, const Camera& camera,
+                           const PlannerConfig& cfg) const {
   const float scale = static_cast<float>(energy_.info().scale_m);
   const auto on_target = [&](const Isometry3& T) {
     return landsOnPart(norm.toUnits(T * gripper().graspCentre()), P.points(), s.target.points(), scale, cfg.part_hit);

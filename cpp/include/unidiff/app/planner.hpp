@@ -67,7 +67,7 @@ class GraspPlanner {
   /// Turns and moves the candidates between their pads (placeBetweenPads)
   /// without moving one that lands on its region off it.
   Placed place(Sampled& s, const EnergyCloud& P, const CloudCollider& occupied, const std::vector<Eigen::Vector3d>& object,
-            const Normalisation& norm, const Camera& camera, const PlannerConfig& cfg) const;
+               const Normalisation& norm, const Camera& camera, const PlannerConfig& cfg) const;
   Sampled sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object, const Cloud& target,
                  const std::optional<Plane>& table, const Normalisation& norm, const PlannerConfig& cfg,
                  std::uint64_t seed, bool on_target_only, const CollisionGuard* collision) const;

@@ -231,6 +231,11 @@ double closingWidth(const GripperModel& gripper, const std::vector<Eigen::Vector
 std::optional<Isometry3> narrowestTurn(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& object,
                                        const Isometry3& T_base_grasp, const PadPlacementConfig& cfg, double min_extent);
 
+/// What placeBetweenPads did: how many candidates took their turn, how many moved.
+struct Placed {
+  int turned = 0, moved = 0;
+};
+
 /// Each candidate first takes its `turn` when it has one and the turned
 /// gripper is clear of `occupied` at the grasp and on its approach
 /// (sceneCheck); then it is moved along its closing axis (grasp y), when that moves it
@@ -246,13 +251,10 @@ std::optional<Isometry3> narrowestTurn(const GripperModel& gripper, const std::v
 /// With `on_target`, a candidate on its target may only move where it still
 /// is (a grasp at a handle's root is not moved onto the body). Returns how
 /// many turned and how many moved.
-struct Placed {
-  int turned = 0, moved = 0;
-};
 Placed placeBetweenPads(std::vector<Candidate>& candidates, const GripperModel& gripper, const CloudCollider& occupied,
-                     const std::vector<Eigen::Vector3d>& seen, const Eigen::Vector3d& camera_centre,
-                     const PadPlacementConfig& cfg,
-                     const std::function<bool(const Isometry3& T_base_grasp)>& on_target = nullptr);
+                        const std::vector<Eigen::Vector3d>& seen, const Eigen::Vector3d& camera_centre,
+                        const PadPlacementConfig& cfg,
+                        const std::function<bool(const Isometry3& T_base_grasp)>& on_target = nullptr);
 
 /// The largest hiddenDepth of the open pads' corners and centres behind
 /// `surface` seen from `camera_centre`.
