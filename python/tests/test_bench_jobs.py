@@ -1,5 +1,8 @@
-"""Running a benchmark's trials two at a time gives the same trials, in trial order, as one at a time."""
+"""Running a benchmark's trials two at a time gives the same trials, in trial order, as one at a time; a
+resumed run plans only what an interrupted one left out."""
 import json
+
+import pytest
 
 from test_binary_handoff import grasp_exe
 from unidiffgrasp.bench import single_arm
@@ -27,3 +30,22 @@ def test_two_jobs_give_the_trials_of_one(tmp_path, capsys):
     lines = [ln for ln in progress.splitlines() if ln.startswith("[")]
     assert [ln.split("]")[0] for ln in lines] == ["[1/2", "[2/2"]
     assert all("s left)" in ln for ln in lines)
+
+
+def test_a_resumed_run_plans_only_what_the_interrupted_one_left(tmp_path, capsys):
+    grasp_exe()
+    full, _ = _run(tmp_path, 1, capsys)
+    keep = tmp_path / "keep1"
+    kept, lost = keep / "mug_000" / "result_part-guided.json", keep / "mug_001" / "result_part-guided.json"
+    kept_mtime = kept.stat().st_mtime_ns
+    lost.unlink()  # as if the run had stopped before planning the second trial
+    out = tmp_path / "resumed.json"
+    assert single_arm.main(["--categories", "mug", "--trials", "2", "--methods", "part-guided", "--no-sim",
+                            "--jobs", "1", "--keep", str(keep), "--json", str(out), "--resume"]) == 0
+    resumed = json.loads(out.read_text())
+    assert _without_latency(resumed["trials"]) == _without_latency(full["trials"])
+    assert kept.stat().st_mtime_ns == kept_mtime and lost.exists()  # the first reused, the second planned again
+    total_s = json.loads(kept.read_text())["timing_ms"]["total"] / 1e3
+    assert resumed["trials"]["mug"][0]["part-guided"]["seconds"] == total_s
+    with pytest.raises(SystemExit, match="--keep"):
+        single_arm.main(["--categories", "mug", "--trials", "1", "--resume"])

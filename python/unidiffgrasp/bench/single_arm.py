@@ -80,25 +80,35 @@ def simulate(scene_dir: Path, res_file: Path, out: Path | None = None, flags: tu
 
 
 def run_trial(category: str, trial: int, methods: list[str], root: Path, extra: list[str], part_reach: float,
-              tag: str = "", sim: bool = False, seed_offset: int = 0) -> dict:
+              tag: str = "", sim: bool = False, seed_offset: int = 0, resume: bool = False) -> dict:
+    """Plans (and with `sim` executes) the trial with each method. With `resume`, a method whose result (and
+    simulated outcome) an earlier run left in the scene folder is not planned again: its latency is then the
+    planner's own total (result.json's timing_ms), not the process's wall time."""
     scene_dir = scene_for(category, trial, root)
     out = {}
     for m in methods:
         res_file = scene_dir / f"result_{m}{tag}.json"
-        t0 = time.perf_counter()
-        proc = subprocess.run([str(grasp_exe()), "--task", str(scene_dir / "task.json"), "--out", str(res_file),
-                               "--method", m, "--seed", str(trial + seed_offset), "--quiet", *extra],
-                              capture_output=True, text=True)
-        wall = time.perf_counter() - t0
-        if proc.returncode != 0:
-            raise RuntimeError(f"unidiff_grasp failed on {scene_dir}: {proc.stderr.strip()}")
-        result = json.loads(res_file.read_text())
+        sim_file = res_file.with_name(res_file.stem + "_sim.json")
+        result = json.loads(res_file.read_text()) if resume and res_file.exists() else None
+        reused = result is not None and (not sim or result["status"] != "ok" or sim_file.exists())
+        if reused:
+            wall = result["timing_ms"]["total"] / 1e3
+        else:
+            t0 = time.perf_counter()
+            proc = subprocess.run([str(grasp_exe()), "--task", str(scene_dir / "task.json"), "--out", str(res_file),
+                                   "--method", m, "--seed", str(trial + seed_offset), "--quiet", *extra],
+                                  capture_output=True, text=True)
+            wall = time.perf_counter() - t0
+            if proc.returncode != 0:
+                raise RuntimeError(f"unidiff_grasp failed on {scene_dir}: {proc.stderr.strip()}")
+            result = json.loads(res_file.read_text())
         out[m] = {**judge_grasps(scene_dir, result, part_reach), "seconds": wall,
                   "sample_efficiency": sample_efficiency(result["candidates"]),
                   "selection": result.get("selection", {})}
         if sim:
             # GSR: lifted and held by the simulated robot, and on the target part.
-            lifted = result["status"] == "ok" and bool(simulate(scene_dir, res_file)["success"])
+            lifted = result["status"] == "ok" and bool(
+                (json.loads(sim_file.read_text()) if reused else simulate(scene_dir, res_file, sim_file))["success"])
             out[m].update(lifted=lifted, gsr=lifted and out[m]["part_hit"])
     return out
 
@@ -170,6 +180,10 @@ def benchmark_parser(doc: str, categories: list[str], trials: int, methods: list
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                     help="trials run at once (default: the CPU count); the median latency is measured under that "
                          "load, use 1 for unloaded latencies")
+    ap.add_argument("--resume", action="store_true",
+                    help="with --keep: reuse the results and simulated outcomes that an interrupted run of the same "
+                         "build and flags left there, and plan and simulate only what is missing (a reused plan's "
+                         "latency is its planner's own total)")
     ap.add_argument("extra", nargs="*", help="further unidiff_grasp flags (after --)")
     return ap
 
@@ -178,6 +192,8 @@ def run_benchmark(args: argparse.Namespace) -> dict[str, list[dict]]:
     """Every trial of every category and method, `args.jobs` trials at a time (a plan uses both cores while
     it samples, a simulation one), with a progress line per trial on stderr."""
     cats, methods = args.categories.split(","), args.methods.split(",")
+    if args.resume and not args.keep:
+        raise SystemExit("--resume: needs the --keep folder of the run to resume")
     work = [(cat, k) for cat in cats for k in range(args.trials)]
     done: dict[tuple[str, int], dict] = {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -198,7 +214,7 @@ def run_benchmark(args: argparse.Namespace) -> dict[str, list[dict]]:
         def trial_args(cat: str, k: int) -> tuple:
             return (cat, k, methods, root, args.extra, args.part_reach)
 
-        kwargs = {"sim": not args.no_sim, "seed_offset": args.seed_offset}
+        kwargs = {"sim": not args.no_sim, "seed_offset": args.seed_offset, "resume": args.resume}
         if args.jobs <= 1:
             for cat, k in work:
                 report(cat, k, run_trial(*trial_args(cat, k), **kwargs))
