@@ -172,18 +172,9 @@ std::optional<Isometry3> narrowestTurn(const GripperModel& gripper, const std::v
     const Eigen::Vector3d q = T_grasp_base * p;
     if (q.z() >= region.min().z() && q.z() <= region.max().z() && q.head<2>().squaredNorm() <= reach2) near.push_back(q);
   }
-  // closingSpan's extent in the frame turned by a (grasp frame: Rz(a)).
-  const auto extent = [&](double a) -> std::optional<double> {
-    const double c = std::cos(a), s = std::sin(a);
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const Eigen::Vector3d& q : near) {
-      const double x = c * q.x() + s * q.y(), y = -s * q.x() + c * q.y();
-      if (x < region.min().x() || x > region.max().x() || y < region.min().y() || y > region.max().y()) continue;
-      lo = std::min(lo, y);
-      hi = std::max(hi, y);
-    }
-    if (!(hi >= lo)) return std::nullopt;
-    return hi - lo;
+  // closingExtent of what lies between the pads of the grasp turned by a (`near` is in the grasp frame).
+  const auto extent = [&](double a) {
+    return closingExtent(gripper, near, Isometry3(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ())));
   };
   const std::optional<double> as_sampled = extent(0.0);
   if (!as_sampled) return std::nullopt;
