@@ -78,8 +78,9 @@ SceneBodies::SceneBodies(SimWorld& world, const SceneTruth& scene, double object
   auto table_shape = std::make_unique<btBoxShape>(toBt(Eigen::Vector3d(t.size_xy.x() / 2, t.size_xy.y() / 2, t.thickness / 2)));
   btRigidBody::btRigidBodyConstructionInfo table_info(0, nullptr, table_shape.get());
   table_info.m_startWorldTransform.setOrigin(toBt(Eigen::Vector3d(t.centre_xy.x(), t.centre_xy.y(), t.top_z - t.thickness / 2)));
-  // Bullet multiplies coefficients: this gives the stated table-object friction.
+  // Bullet multiplies coefficients: this gives the stated table-object friction (and rolling friction).
   table_info.m_friction = toBt(cfg.table_object_friction / object_friction);
+  table_info.m_rollingFriction = toBt(cfg.table_rolling_friction / object_friction);
   bodies_.push_back(std::make_unique<btRigidBody>(table_info));
   shapes_.push_back(std::move(table_shape));
 
@@ -115,6 +116,7 @@ SceneBodies::SceneBodies(SimWorld& world, const SceneTruth& scene, double object
     info.m_startWorldTransform = toBt(T_world_com);
     info.m_friction = toBt(fixed ? cfg.table_object_friction / object_friction : object_friction);
     info.m_spinningFriction = toBt(cfg.object_spinning_friction);
+    if (fixed) info.m_rollingFriction = toBt(cfg.table_rolling_friction / object_friction);
     auto body = std::make_unique<btRigidBody>(info);
     // Sleeping would freeze a resting object at the start of a grasp.
     body->setActivationState(DISABLE_DEACTIVATION);

@@ -99,6 +99,15 @@ struct SimConfig {
   /// with that, and it swung to 5 cm); 0.03 holds it (0.148 m of 0.15 m).
   /// (Calibrated at 1/240 s and 50 solver iterations.)
   double object_spinning_friction = 0.05;
+  /// Rolling friction between an object and the table or its stand (m:
+  /// the lever of the rolling resistance, torque limit per unit normal
+  /// force). Round handles are fluted or faceted, and their convex hulls are
+  /// not: without it, three Table 1 screwdrivers and a knife rolled 2 to 21
+  /// cm from where the generator laid them before any gripper came near,
+  /// under all three methods alike. 0.1 mm still let one roll 6 cm; 0.5 mm,
+  /// a hard handle on a wooden table, keeps them where they lie. The
+  /// fingers' contacts have none (what the box mug was calibrated with).
+  double table_rolling_friction = 0.0005;
 
   // ---- execution phases (s of simulated time) ------------------------------------------
   /// Robot at neutral, objects settling on the table.
