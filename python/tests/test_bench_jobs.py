@@ -1,5 +1,5 @@
 """Running a benchmark's trials two at a time gives the same trials, in trial order, as one at a time; a
-resumed run plans only what an interrupted one left out."""
+resumed run plans only what an interrupted one left out, and --resimulate executes the kept plans again."""
 import json
 
 import pytest
@@ -49,3 +49,21 @@ def test_a_resumed_run_plans_only_what_the_interrupted_one_left(tmp_path, capsys
     assert resumed["trials"]["mug"][0]["part-guided"]["seconds"] == total_s
     with pytest.raises(SystemExit, match="--keep"):
         single_arm.main(["--categories", "mug", "--trials", "1", "--resume"])
+
+
+def test_resimulate_executes_the_kept_plans_again_and_plans_nothing(tmp_path):
+    grasp_exe()
+    keep, first, again = tmp_path / "keep", tmp_path / "first.json", tmp_path / "again.json"
+    common = ["--categories", "mug", "--trials", "1", "--methods", "part-guided", "--jobs", "1", "--keep", str(keep)]
+    assert single_arm.main([*common, "--json", str(first)]) == 0
+    plan = keep / "mug_000" / "result_part-guided.json"
+    outcome = plan.with_name("result_part-guided_sim.json")
+    plan_mtime, outcome_mtime = plan.stat().st_mtime_ns, outcome.stat().st_mtime_ns
+    assert single_arm.main([*common, "--json", str(again), "--resume"]) == 0  # nothing is missing: nothing runs
+    assert (plan.stat().st_mtime_ns, outcome.stat().st_mtime_ns) == (plan_mtime, outcome_mtime)
+    assert single_arm.main([*common, "--json", str(again), "--resimulate"]) == 0
+    assert plan.stat().st_mtime_ns == plan_mtime and outcome.stat().st_mtime_ns > outcome_mtime
+    # The simulator is deterministic: the same plan, executed again, has the same outcome.
+    assert _without_latency(json.loads(again.read_text())["trials"]) == _without_latency(json.loads(first.read_text())["trials"])
+    with pytest.raises(SystemExit, match="--keep"):
+        single_arm.main(["--categories", "mug", "--trials", "1", "--resimulate"])

@@ -80,17 +80,19 @@ def simulate(scene_dir: Path, res_file: Path, out: Path | None = None, flags: tu
 
 
 def run_trial(category: str, trial: int, methods: list[str], root: Path, extra: list[str], part_reach: float,
-              tag: str = "", sim: bool = False, seed_offset: int = 0, resume: bool = False) -> dict:
-    """Plans (and with `sim` executes) the trial with each method. With `resume`, a method whose result (and
-    simulated outcome) an earlier run left in the scene folder is not planned again: its latency is then the
-    planner's own total (result.json's timing_ms), not the process's wall time."""
+              tag: str = "", sim: bool = False, seed_offset: int = 0, resume: bool = False,
+              resimulate: bool = False) -> dict:
+    """Plans (and with `sim` executes) the trial with each method. With `resume`, a method whose result an
+    earlier run left in the scene folder is not planned again (its latency is then the planner's own total,
+    result.json's timing_ms, not the process's wall time), nor executed again where its simulated outcome is
+    there too. `resimulate` reuses the results likewise but executes every one again (a changed simulator)."""
     scene_dir = scene_for(category, trial, root)
     out = {}
     for m in methods:
         res_file = scene_dir / f"result_{m}{tag}.json"
         sim_file = res_file.with_name(res_file.stem + "_sim.json")
-        result = json.loads(res_file.read_text()) if resume and res_file.exists() else None
-        reused = result is not None and (not sim or result["status"] != "ok" or sim_file.exists())
+        result = json.loads(res_file.read_text()) if (resume or resimulate) and res_file.exists() else None
+        reused = result is not None
         if reused:
             wall = result["timing_ms"]["total"] / 1e3
         else:
@@ -107,8 +109,9 @@ def run_trial(category: str, trial: int, methods: list[str], root: Path, extra: 
                   "selection": result.get("selection", {})}
         if sim:
             # GSR: lifted and held by the simulated robot, and on the target part.
+            kept_outcome = reused and not resimulate and sim_file.exists()
             lifted = result["status"] == "ok" and bool(
-                (json.loads(sim_file.read_text()) if reused else simulate(scene_dir, res_file, sim_file))["success"])
+                (json.loads(sim_file.read_text()) if kept_outcome else simulate(scene_dir, res_file, sim_file))["success"])
             out[m].update(lifted=lifted, gsr=lifted and out[m]["part_hit"])
     return out
 
@@ -184,6 +187,9 @@ def benchmark_parser(doc: str, categories: list[str], trials: int, methods: list
                     help="with --keep: reuse the results and simulated outcomes that an interrupted run of the same "
                          "build and flags left there, and plan and simulate only what is missing (a reused plan's "
                          "latency is its planner's own total)")
+    ap.add_argument("--resimulate", action="store_true",
+                    help="with --keep: reuse every result kept there as --resume does, but execute each one again "
+                         "(after a change to the simulator: the same plans, new outcomes)")
     ap.add_argument("extra", nargs="*", help="further unidiff_grasp flags (after --)")
     return ap
 
@@ -192,8 +198,9 @@ def run_benchmark(args: argparse.Namespace) -> dict[str, list[dict]]:
     """Every trial of every category and method, `args.jobs` trials at a time (a plan uses both cores while
     it samples, a simulation one), with a progress line per trial on stderr."""
     cats, methods = args.categories.split(","), args.methods.split(",")
-    if args.resume and not args.keep:
-        raise SystemExit("--resume: needs the --keep folder of the run to resume")
+    for flag in ("resume", "resimulate"):
+        if getattr(args, flag) and not args.keep:
+            raise SystemExit(f"--{flag}: needs the --keep folder of the run whose results it reuses")
     work = [(cat, k) for cat in cats for k in range(args.trials)]
     done: dict[tuple[str, int], dict] = {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -214,7 +221,8 @@ def run_benchmark(args: argparse.Namespace) -> dict[str, list[dict]]:
         def trial_args(cat: str, k: int) -> tuple:
             return (cat, k, methods, root, args.extra, args.part_reach)
 
-        kwargs = {"sim": not args.no_sim, "seed_offset": args.seed_offset, "resume": args.resume}
+        kwargs = {"sim": not args.no_sim, "seed_offset": args.seed_offset, "resume": args.resume,
+                  "resimulate": args.resimulate}
         if args.jobs <= 1:
             for cat, k in work:
                 report(cat, k, run_trial(*trial_args(cat, k), **kwargs))
