@@ -74,13 +74,17 @@ MeshMassProperties shellMassProperties(const Eigen::MatrixX3d& vertices, const E
 
 SceneBodies::SceneBodies(SimWorld& world, const SceneTruth& scene, double object_friction) : world_(world) {
   const SimConfig& cfg = world.config();
+  // The table and a stand: Bullet multiplies the two bodies' coefficients, so
+  // these give each object on them the stated friction and rolling friction.
+  const auto asSurface = [&](btRigidBody::btRigidBodyConstructionInfo& info) {
+    info.m_friction = toBt(cfg.table_object_friction / object_friction);
+    info.m_rollingFriction = toBt(cfg.table_rolling_friction / object_friction);
+  };
   const TableTruth& t = scene.table;
   auto table_shape = std::make_unique<btBoxShape>(toBt(Eigen::Vector3d(t.size_xy.x() / 2, t.size_xy.y() / 2, t.thickness / 2)));
   btRigidBody::btRigidBodyConstructionInfo table_info(0, nullptr, table_shape.get());
   table_info.m_startWorldTransform.setOrigin(toBt(Eigen::Vector3d(t.centre_xy.x(), t.centre_xy.y(), t.top_z - t.thickness / 2)));
-  // Bullet multiplies coefficients: this gives the stated table-object friction (and rolling friction).
-  table_info.m_friction = toBt(cfg.table_object_friction / object_friction);
-  table_info.m_rollingFriction = toBt(cfg.table_rolling_friction / object_friction);
+  asSurface(table_info);
   bodies_.push_back(std::make_unique<btRigidBody>(table_info));
   shapes_.push_back(std::move(table_shape));
 
@@ -114,9 +118,9 @@ SceneBodies::SceneBodies(SimWorld& world, const SceneTruth& scene, double object
     const Eigen::Vector3d inertia = fixed ? Eigen::Vector3d::Zero() : Eigen::Vector3d((density * eig.eigenvalues()).cwiseMax(1e-12));
     btRigidBody::btRigidBodyConstructionInfo info(toBt(mass), nullptr, compound.get(), toBt(inertia));
     info.m_startWorldTransform = toBt(T_world_com);
-    info.m_friction = toBt(fixed ? cfg.table_object_friction / object_friction : object_friction);
+    info.m_friction = toBt(object_friction);
     info.m_spinningFriction = toBt(cfg.object_spinning_friction);
-    if (fixed) info.m_rollingFriction = toBt(cfg.table_rolling_friction / object_friction);
+    if (fixed) asSurface(info);
     auto body = std::make_unique<btRigidBody>(info);
     // Sleeping would freeze a resting object at the start of a grasp.
     body->setActivationState(DISABLE_DEACTIVATION);
