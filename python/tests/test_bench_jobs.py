@@ -67,3 +67,16 @@ def test_resimulate_executes_the_kept_plans_again_and_plans_nothing(tmp_path):
     assert _without_latency(json.loads(again.read_text())["trials"]) == _without_latency(json.loads(first.read_text())["trials"])
     with pytest.raises(SystemExit, match="--keep"):
         single_arm.main(["--categories", "mug", "--trials", "1", "--resimulate"])
+
+
+def test_first_trial_numbers_the_scenes_from_it(tmp_path):
+    grasp_exe()
+    keep, out = tmp_path / "keep", tmp_path / "held_out.json"
+    assert single_arm.main(["--categories", "mug", "--trials", "1", "--first-trial", "30", "--methods", "part-guided",
+                            "--no-sim", "--jobs", "1", "--keep", str(keep), "--json", str(out)]) == 0
+    assert [d.name for d in keep.iterdir()] == ["mug_030"]
+    assert json.loads((keep / "mug_030" / "gt" / "gt.json").read_text())["seed"] == 5030
+    run = json.loads(out.read_text())
+    assert run["first_trial"] == 30 and len(run["trials"]["mug"]) == 1
+    with pytest.raises(SystemExit, match="--first-trial -1"):
+        single_arm.main(["--categories", "mug", "--trials", "1", "--first-trial", "-1"])

@@ -41,3 +41,10 @@ def test_runs_of_other_lengths_are_refused_with_the_category_named(tmp_path, cap
     assert main([str(a), str(b), "--second-method", "filter"]) == 0
     out = capsys.readouterr().out
     assert "pot" in out and "0.67       1.00" in out
+
+
+def test_runs_on_other_scenes_are_refused():
+    held_out = {**run({"mug": [1, 0]}), "first_trial": 30}
+    with pytest.raises(ValueError, match="starts at trial 0, the second at trial 30"):
+        compare(run({"mug": [1, 1]}), held_out, "part-guided")
+    assert compare({**run({"mug": [1, 1]}), "first_trial": 30}, held_out, "part-guided")[0]["only_first"] == 1

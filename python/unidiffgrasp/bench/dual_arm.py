@@ -75,7 +75,8 @@ def main(argv: list[str] | None = None) -> int:
                               "Table 2 analogue: dual-arm, simulated Baxter"):
             print(f"wrote {f}")
     if args.json:
-        args.json.write_text(json.dumps({"table": table, "pairs": pairs, "trials": trials}, indent=1))
+        args.json.write_text(json.dumps({"table": table, "pairs": pairs, "first_trial": args.first_trial,
+                                         "trials": trials}, indent=1))
     return 0
 
 

@@ -1,8 +1,8 @@
 """Whether a change moved GSR: two benchmark runs on the same scenes, trial by trial.
 
 Reads the ``--json`` files of two Table 1 or Table 2 runs made with the same
-``--trials`` and ``--seed-offset`` (so trial k of a category is the same scene
-in both) and counts, per category, the trials only the first run lifted and
+``--trials``, ``--first-trial`` and ``--seed-offset`` (so trial k of a
+category is the same scene in both) and counts, per category, the trials only the first run lifted and
 those only the second did. With the two counts b and c, the exact McNemar
 test (a two-sided binomial test of b against b + c at one half) says how
 likely a split at least that uneven is when the change does nothing; trials
@@ -32,6 +32,9 @@ def mcnemar_exact(b: int, c: int) -> float:
 def compare(first: dict, second: dict, method: str, second_method: str | None = None) -> list[dict]:
     """Rows per category shared by both runs (and 'all'): trials, lifts of each, wins of each, p."""
     second_method = second_method or method
+    starts = [run.get("first_trial", 0) for run in (first, second)]  # files from before the flag start at 0
+    if starts[0] != starts[1]:
+        raise ValueError(f"the first run starts at trial {starts[0]}, the second at trial {starts[1]}")
     rows, total = [], {"category": "all", "trials": 0, "first": 0, "second": 0, "only_first": 0, "only_second": 0}
     for cat, trials in first["trials"].items():
         if cat not in second["trials"]:

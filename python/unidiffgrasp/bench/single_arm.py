@@ -172,6 +172,10 @@ def benchmark_parser(doc: str, categories: list[str], trials: int, methods: list
     ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--categories", default=",".join(categories))
     ap.add_argument("--trials", type=int, default=trials)
+    ap.add_argument("--first-trial", type=int, default=0,
+                    help="number the trials from this one (trial k is scene seed 5000 + k): --first-trial 30 "
+                         "--trials 20 gives 20 scenes a 30-trial run never saw, to check there a change whose "
+                         "idea came from that run's failures")
     ap.add_argument("--methods", default=",".join(methods))
     ap.add_argument("--part-reach", type=float, default=0.02, help="m (default: %(default)s)")
     ap.add_argument("--keep", type=Path, default=None, help="keep the scenes and results in this folder")
@@ -201,7 +205,9 @@ def run_benchmark(args: argparse.Namespace) -> dict[str, list[dict]]:
     for flag in ("resume", "resimulate"):
         if getattr(args, flag) and not args.keep:
             raise SystemExit(f"--{flag}: needs the --keep folder of the run whose results it reuses")
-    work = [(cat, k) for cat in cats for k in range(args.trials)]
+    if args.first_trial < 0:
+        raise SystemExit(f"--first-trial {args.first_trial}: must be 0 or more")
+    work = [(cat, k) for cat in cats for k in range(args.first_trial, args.first_trial + args.trials)]
     done: dict[tuple[str, int], dict] = {}
     with tempfile.TemporaryDirectory() as tmp:
         root = args.keep or Path(tmp)
@@ -247,7 +253,7 @@ def main(argv: list[str] | None = None) -> int:
                               "Table 1 analogue: single-arm, simulated Baxter"):
             print(f"wrote {f}")
     if args.json:
-        args.json.write_text(json.dumps({"table": table, "trials": trials}, indent=1))
+        args.json.write_text(json.dumps({"table": table, "first_trial": args.first_trial, "trials": trials}, indent=1))
     return 0
 
 
