@@ -368,3 +368,33 @@ TEST(CartesianPath, WaypointsAreFollowedWithAContinuousRate) {
                              IkConfig()),
                std::invalid_argument);
 }
+
+TEST(ReachGrasp, AnArmWhosePathMeetsTheOtherArmAtNeutralDoesNotReach) {
+  // kettle_044 of the Table 1 scenes beyond its 30 trials: a grasp on a kettle's handle left of the
+  // mid-plane that the right arm reaches (the left one only on another IK branch), its forearm crossing
+  // in front of the left arm, which waits at neutral; in the simulator it pushed against the left elbow
+  // and stopped 28 cm short.
+  const RobotModel model = RobotModel::loadDefault();
+  const GripperModel gripper = GripperModel::loadDefault();
+  KinematicsWorkspace ws(model);
+  const SelectionConfig cfg;
+  Isometry3 T = Isometry3::Identity();
+  T.matrix() << -0.514620271212842, 0.5364610454339588, 0.668861363205205, 0.5145350400789069,  //
+      0.37670158047830893, 0.8422286068857232, -0.38567718756555736, 0.18350147925908603,       //
+      -0.7702349613734534, 0.05348383377468366, -0.6355136377787631, 0.00707461254747251,        //
+      0, 0, 0, 1;
+  const pcl::PointCloud<pcl::PointXYZ> no_scene;
+  const ArmCollider links(model, no_scene, cfg.arm_links, &gripper);
+  const double pre = gripper.pregraspDistance();
+  ASSERT_TRUE(reachWithArm(model, ws, Arm::Right, T, pre, cfg, &links));  // clear of the torso on its own
+  std::string why;
+  const auto sol = reachGrasp(model, ws, T, pre, cfg, &links, &why);
+  EXPECT_FALSE(sol && sol->arm == Arm::Right);
+  EXPECT_NE(why.find("right: path: right_lower_forearm against left_upper_elbow (the other arm, at neutral)"),
+            std::string::npos)
+      << why;
+  // Without the arm links checked, the right arm reaches it.
+  const auto unchecked = reachGrasp(model, ws, T, pre, cfg);
+  ASSERT_TRUE(unchecked);
+  EXPECT_EQ(unchecked->arm, Arm::Right);
+}

@@ -7,6 +7,7 @@
 #include <tuple>
 #include <utility>
 
+#include "unidiff/collision/arm_pair.hpp"
 #include "unidiff/collision/occlusion_shadow.hpp"
 #include "unidiff/common/error.hpp"
 
@@ -85,7 +86,16 @@ std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspa
   if (why) why->clear();
   for (Arm arm : {Arm::Left, Arm::Right}) {
     std::string arm_why;
-    const auto sol = reachWithArm(robot, ws, arm, T_base_grasp, pregrasp_distance, cfg, arm_links, why ? &arm_why : nullptr);
+    auto sol = reachWithArm(robot, ws, arm, T_base_grasp, pregrasp_distance, cfg, arm_links, why ? &arm_why : nullptr);
+    if (sol && arm_links) {  // the other arm waits at neutral, where the simulator keeps it
+      const Arm other = arm == Arm::Left ? Arm::Right : Arm::Left;
+      const ArmJoints rest = robot.neutral(other);
+      const ArmMotion moving{arm, robot.neutral(arm), sol->q_via, sol->q_pregrasp, sol->q_grasp};
+      if (const auto meet = armsMeet(*arm_links, moving, ArmMotion{other, rest, rest, rest, rest})) {
+        arm_why = "path: " + *meet + " (the other arm, at neutral)";
+        sol.reset();
+      }
+    }
     if (sol && (!best || sol->margin > best->margin)) best = sol;
     if (!sol && why) *why += std::string(why->empty() ? "" : "; ") + armName(arm) + ": " + arm_why;
   }

@@ -183,8 +183,13 @@ std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorks
                                         std::string* why = nullptr);
 
 /// The arm that reaches both the grasp and its pre-grasp with the larger
-/// joint-limit margin; nullopt when neither does.
-/// `why` as for reachWithArm, per arm ("left: ...; right: ...").
+/// joint-limit margin; nullopt when neither does. With `arm_links`, an arm
+/// whose path (neutral -> via -> pre-grasp -> grasp) meets the other arm,
+/// waiting at neutral, does not reach it (armsMeet): a right forearm
+/// crossing to a kettle on the left pushed against the left elbow and
+/// stopped 28 cm short (Table 1 scenes beyond the 30 trials, kettle_044).
+/// `why` as for reachWithArm, per arm ("left: ...; right: ..."; "path: <link>
+/// against <link> (the other arm, at neutral)").
 std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspace& ws, const Isometry3& T_base_grasp,
                                       double pregrasp_distance, const SelectionConfig& cfg,
                                       const ArmCollider* arm_links = nullptr, std::string* why = nullptr);
