@@ -150,8 +150,7 @@ DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::ve
       const Candidate& grasp = (*side[a])[kept[a].index[k]];
       PairCandidate c{grasp.T_base_grasp, grasp.energy, padContacts(gripper, object, grasp.T_base_grasp, stability),
                       std::nullopt};
-      const ArmSolution& sol = kept[a].solution[k];
-      c.motion = ArmMotion{sol.arm, robot.neutral(sol.arm), sol.q_via, sol.q_pregrasp, sol.q_grasp};
+      c.motion = executedMotion(robot, kept[a].solution[k]);
       offered[a].push_back(std::move(c));
     }
   }

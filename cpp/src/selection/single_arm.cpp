@@ -7,7 +7,6 @@
 #include <tuple>
 #include <utility>
 
-#include "unidiff/collision/arm_pair.hpp"
 #include "unidiff/collision/occlusion_shadow.hpp"
 #include "unidiff/common/error.hpp"
 
@@ -79,6 +78,10 @@ std::optional<ArmSolution> reachWithArm(const RobotModel& robot, KinematicsWorks
   return ArmSolution{arm, path.pregrasp, path.grasp, path.via ? *path.via : path.pregrasp, margin};
 }
 
+ArmMotion executedMotion(const RobotModel& robot, const ArmSolution& sol) {
+  return {sol.arm, robot.neutral(sol.arm), sol.q_via, sol.q_pregrasp, sol.q_grasp};
+}
+
 std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspace& ws, const Isometry3& T_base_grasp,
                                       double pregrasp_distance, const SelectionConfig& cfg, const ArmCollider* arm_links,
                                       std::string* why) {
@@ -90,8 +93,7 @@ std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspa
     if (sol && arm_links) {  // the other arm waits at neutral, where the simulator keeps it
       const Arm other = arm == Arm::Left ? Arm::Right : Arm::Left;
       const ArmJoints rest = robot.neutral(other);
-      const ArmMotion moving{arm, robot.neutral(arm), sol->q_via, sol->q_pregrasp, sol->q_grasp};
-      if (const auto meet = armsMeet(*arm_links, moving, ArmMotion{other, rest, rest, rest, rest})) {
+      if (const auto meet = armsMeet(*arm_links, executedMotion(robot, *sol), ArmMotion{other, rest, rest, rest, rest})) {
         arm_why = "path: " + *meet + " (the other arm, at neutral)";
         sol.reset();
       }

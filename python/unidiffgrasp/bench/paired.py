@@ -2,8 +2,8 @@
 
 Reads the ``--json`` files of two Table 1 or Table 2 runs made with the same
 ``--trials``, ``--first-trial`` and ``--seed-offset`` (so trial k of a
-category is the same scene in both) and counts, per category, the trials only the first run lifted and
-those only the second did. With the two counts b and c, the exact McNemar
+category is the same scene in both) and counts, per category, the trials
+only the first run lifted and those only the second did. With the two counts b and c, the exact McNemar
 test (a two-sided binomial test of b against b + c at one half) says how
 likely a split at least that uneven is when the change does nothing; trials
 both runs lift or both drop carry no information about the difference.

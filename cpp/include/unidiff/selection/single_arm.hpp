@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "unidiff/collision/arm_collider.hpp"
+#include "unidiff/collision/arm_pair.hpp"
 #include "unidiff/collision/cloud_collider.hpp"
 #include "unidiff/robot/approach_path.hpp"
 #include "unidiff/robot/inverse_kinematics.hpp"
@@ -164,6 +165,9 @@ struct ArmSolution {
   ArmJoints q_via = ArmJoints::Zero();  ///< the via pose above the pre-grasp; = q_pregrasp when there is none
   double margin = 0;  ///< joint-limit margin at the grasp (jointLimitMargin)
 };
+
+/// The path the simulator moves `sol`'s arm along: neutral -> via -> pre-grasp -> grasp.
+ArmMotion executedMotion(const RobotModel& robot, const ArmSolution& sol);
 
 /// `arm` at the grasp and at its pre-grasp (backed off `pregrasp_distance`
 /// along -z) on one IK branch: no joint moves more than
