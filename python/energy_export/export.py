@@ -29,7 +29,7 @@ import numpy as np
 import torch
 
 from .data import prepare_cloud
-from .model import SCALE_M, GraspEnergy, so3_exp, stored_config, voxel_downsample
+from .model import REPO, SCALE_M, GraspEnergy, ModelConfig, cloud_normals, so3_exp, stored_config, voxel_downsample
 
 MAGIC = b"UDGENRG1"
 FORMAT_VERSION = 1
@@ -66,7 +66,7 @@ def write_weights(model: GraspEnergy, path: Path, provenance: dict | None = None
                   "point_features": cfg.point_features, "head_hidden": list(cfg.head_hidden),
                   "time_frequencies": cfg.time_frequencies, "far_radius": cfg.far_radius,
                   "sigma_min": cfg.sigma_min, "sigma_max": cfg.sigma_max, "rotation_scale": cfg.rotation_scale,
-                  "voxel": cfg.voxel,
+                  "voxel": cfg.voxel, "normal_neighbours": cfg.normal_neighbours,
                   "max_points": cfg.max_points, "queries": model.n_queries},
         "layers": layers, "tensors": entries, "data_floats": offset, "crc32": zlib.crc32(data),
         "provenance": provenance or {},
@@ -114,7 +114,7 @@ def read_weights(path: Path) -> GraspEnergy:
 
 def parity_fixture(model: GraspEnergy, seed: int = 0, n_poses: int = 48, n_points: int = 1500) -> dict:
     """Random cloud (a noisy ellipsoid shell with a handle-like ring, voxel down-sampled as at run time) and
-    poses near it, with E and dE/dphi."""
+    poses near it, with E and dE/dphi; with the cloud's normals where the model reads them."""
     rng = np.random.default_rng(seed)
     u = rng.standard_normal((n_points, 3))
     u /= np.linalg.norm(u, axis=1, keepdims=True)
@@ -134,9 +134,27 @@ def parity_fixture(model: GraspEnergy, seed: int = 0, n_poses: int = 48, n_point
     # A metric cloud (m) and what preparing it gives: normalised from its mean, voxel down-sampled, capped.
     raw = (rng.uniform(-0.12, 0.12, (6000, 3)) * np.array([1.0, 0.6, 0.3]) + np.array([0.7, -0.1, -0.05]))
     prepared = prepare_cloud(raw, raw.mean(0), model.cfg, None)
+    normals = cloud_normals(torch.from_numpy(cloud), model.cfg.normal_neighbours).numpy() \
+        if model.cfg.normal_neighbours > 0 else np.zeros((0, 3), np.float32)
     return {"type": "unidiffgrasp.energy_parity", "version": 1, "cloud": cloud.tolist(), "R": R.tolist(),
+            "normal_neighbours": model.cfg.normal_neighbours, "normals": normals.tolist(),
             "t": t.tolist(), "k": k.tolist(), "energy": e.detach().numpy().tolist(),
             "gradient": g.detach().numpy().tolist(), "raw_cloud_m": raw.tolist(), "prepared": prepared.tolist()}
+
+
+TEST_MODEL = REPO / "tests" / "data" / "energy_normals_test"
+
+
+def write_test_model(stem: Path = TEST_MODEL, seed: int = 0) -> tuple[Path, Path]:
+    """An untrained small energy that reads normals, and its parity fixture: the C++ tests run the normals
+    path on it whatever the shipped weights read (STEM.bin, STEM_parity.json). Regenerate with
+    ``python -c "from energy_export.export import write_test_model; write_test_model()"``."""
+    torch.manual_seed(seed)
+    model = GraspEnergy(ModelConfig(point_hidden=8, point_features=8, head_hidden=[32], normal_neighbours=8))
+    bin_path, parity_path = stem.with_suffix(".bin"), stem.with_name(stem.name + "_parity.json")
+    write_weights(model, bin_path, {"checkpoint": None, "note": "untrained (seeded init), for the runtime's tests"})
+    parity_path.write_text(json.dumps(parity_fixture(read_weights(bin_path), n_poses=24)))
+    return bin_path, parity_path
 
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:

@@ -19,7 +19,10 @@ y, origin between the fingertips):
    the K nearest exactly where its weight reaches zero: the features are
    continuous in H.
 3. A shared point MLP (3 -> hidden -> C, SiLU) maps each d_ij to h_ij; the
-   query's feature is [sum_j w_ij h_ij, sum_j w_ij] / neighbours.
+   query's feature is [sum_j w_ij h_ij, sum_j w_ij] / neighbours. With
+   ``normal_neighbours`` > 0 the MLP also reads the point's surface normal
+   in the grasp frame, m_j = R^T n_j, as the 6 entries of m_j m_j^T (the
+   sign of a normal estimated from a cloud is arbitrary): 9 -> hidden -> C.
 4. A head MLP reads the Q features and an embedding of the noise level k
    and gives one value.
 5. A fixed far-field term makes grasps away from the cloud expensive and
@@ -72,6 +75,10 @@ class ModelConfig:
     # not learned (README, "The grasp energy"); 3 with radius 0.4 was tried and is not shipped.
     rotation_scale: float = 1.0
     voxel: float = 0.06  # clouds are voxel down-sampled to this (6 mm) before the energy reads them
+    # 0: the point MLP reads each neighbour's offset only. n > 0: also the surface normal of that cloud point
+    # (the least-variance axis of its n nearest cloud points), in the grasp frame as the 6 entries of n n^T,
+    # so that turning the gripper changes what a query sees even where its offsets hardly move.
+    normal_neighbours: int = 0
     max_points: int = 1536  # and capped at this many points
 
 
@@ -147,8 +154,9 @@ class GraspEnergy(nn.Module):
         self.register_buffer("grasp_centre", torch.from_numpy(c))
         self.register_buffer("time_freq", math.pi * 2.0 ** torch.arange(self.cfg.time_frequencies, dtype=torch.float32))
         c_ = self.cfg
-        self.point1 = nn.Linear(3, c_.point_hidden)
         self.point2 = nn.Linear(c_.point_hidden, c_.point_features)
+        self.point_inputs = 9 if c_.normal_neighbours > 0 else 3
+        self.point1 = nn.Linear(self.point_inputs, c_.point_hidden)
         dims = [len(q) * (c_.point_features + 1) + 2 * c_.time_frequencies, *c_.head_hidden]
         self.head = nn.ModuleList(nn.Linear(a, b) for a, b in zip(dims[:-1], dims[1:]))
         self.out = nn.Linear(dims[-1], 1)
@@ -177,6 +185,11 @@ class GraspEnergy(nn.Module):
             rho = 1.0 / torch.clamp(d_cut, max=1.0) ** 2
             s = s * rho[..., None]
         w = torch.clamp(1.0 - s, min=0.0) ** 2
+        if cfg.normal_neighbours > 0:
+            with torch.no_grad():
+                normals = cloud_normals(cloud, cfg.normal_neighbours)
+            m = torch.einsum("bji,bqnj->bqni", R, normals[idx[:, :, :K]])  # grasp frame
+            d = torch.cat([d, normal_features(m)], dim=-1)
         h = nn.functional.silu(self.point2(nn.functional.silu(self.point1(d))))
         feat = torch.cat([(w[..., None] * h).sum(2), w.sum(2, keepdim=True)], dim=-1) / cfg.neighbours
         x = torch.cat([feat.reshape(B, -1), self.time_embedding(k)], dim=1)
@@ -201,6 +214,28 @@ class GraspEnergy(nn.Module):
 
     def describe(self) -> dict:
         return {"config": asdict(self.cfg), "gripper": self.gripper["name"]}
+
+
+def cloud_normals(cloud: torch.Tensor, k: int) -> torch.Tensor:
+    """Unit normals (N, 3) of a cloud (N, 3): the least-variance axis of the covariance of each point's k
+    nearest cloud points (itself included; all of them when the cloud has fewer), in float64. The sign is
+    arbitrary; the energy reads n n^T. A cloud of fewer than 3 points has no normals (zeros)."""
+    n = cloud.shape[0]
+    if n < 3:
+        return torch.zeros_like(cloud)
+    c = cloud.double()
+    d2 = ((c[:, None, :] - c[None, :, :]) ** 2).sum(-1)
+    idx = torch.topk(d2, min(k, n), dim=1, largest=False).indices
+    nb = c[idx]  # (N, k, 3)
+    x = nb - nb.mean(1, keepdim=True)
+    cov = torch.einsum("nki,nkj->nij", x, x)
+    return torch.linalg.eigh(cov).eigenvectors[:, :, 0].to(cloud.dtype)
+
+
+def normal_features(m: torch.Tensor) -> torch.Tensor:
+    """The 6 distinct entries of m m^T (..., 6) for normals m (..., 3): xx, yy, zz, xy, xz, yz."""
+    x, y, z = m[..., 0], m[..., 1], m[..., 2]
+    return torch.stack([x * x, y * y, z * z, x * y, x * z, y * z], dim=-1)
 
 
 def skew(w: torch.Tensor) -> torch.Tensor:

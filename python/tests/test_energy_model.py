@@ -10,8 +10,8 @@ import pytest
 import torch
 
 from energy_export.data import prepare_cloud
-from energy_export.export import parity_fixture, read_weights, write_weights
-from energy_export.model import GraspEnergy, ModelConfig, perturb, so3_exp, voxel_downsample
+from energy_export.export import TEST_MODEL, parity_fixture, read_weights, write_test_model, write_weights
+from energy_export.model import GraspEnergy, ModelConfig, cloud_normals, perturb, so3_exp, voxel_downsample
 from energy_export.train import PRESETS, auc, load_checkpoint, override, train
 from unidiffgrasp.world.dataset import generate
 
@@ -27,9 +27,10 @@ def _cloud_and_poses(seed=0, n=24):
     return torch.from_numpy(cloud), R, t, torch.from_numpy(rng.uniform(0, 1, n).astype(np.float32))
 
 
-def test_energy_is_invariant_to_moving_cloud_and_grasp_together():
+@pytest.mark.parametrize("normals", [0, 8])
+def test_energy_is_invariant_to_moving_cloud_and_grasp_together(normals):
     torch.manual_seed(0)
-    model = GraspEnergy()
+    model = GraspEnergy(ModelConfig(normal_neighbours=normals))
     cloud, R, t, k = _cloud_and_poses()
     Q = so3_exp(torch.tensor([[0.4, -1.2, 0.7]]))[0]
     shift = torch.tensor([0.3, -0.5, 1.1])
@@ -39,9 +40,10 @@ def test_energy_is_invariant_to_moving_cloud_and_grasp_together():
     assert torch.allclose(a, b, rtol=1e-4, atol=1e-5)
 
 
-def test_pose_gradient_matches_finite_differences_in_double():
+@pytest.mark.parametrize("normals", [0, 8])
+def test_pose_gradient_matches_finite_differences_in_double(normals):
     torch.manual_seed(1)
-    model = GraspEnergy().double()
+    model = GraspEnergy(ModelConfig(normal_neighbours=normals)).double()
     cloud, R, t, k = (x.double() for x in _cloud_and_poses(1))
     _, g = model.energy_and_grad(R, t, k, cloud)
     h = 1e-6
@@ -55,6 +57,31 @@ def test_pose_gradient_matches_finite_differences_in_double():
                 fd[:, a] += sgn * model(Rp, t + phi[:, :3], k, cloud) / (2 * h)
     err = (fd - g).norm(dim=1) / g.norm(dim=1).clamp_min(1e-3)
     assert float(err.max()) < 1e-4
+
+
+def test_cloud_normals_are_the_surface_normals_of_a_plane_and_a_sphere():
+    rng = np.random.default_rng(3)
+    xy = rng.uniform(-1, 1, (400, 2))
+    tilt = so3_exp(torch.tensor([[0.5, -0.3, 0.2]]))[0].numpy()
+    plane = np.c_[xy, np.zeros(400)] @ tilt.T
+    n = cloud_normals(torch.from_numpy(plane.astype(np.float32)), 8).numpy()
+    assert np.abs(n @ tilt[:, 2]).min() > 0.999  # +-the plane's normal
+    u = rng.standard_normal((2000, 3))
+    sphere = u / np.linalg.norm(u, axis=1, keepdims=True)
+    n = cloud_normals(torch.from_numpy(sphere.astype(np.float32)), 8).numpy()
+    assert np.median(np.abs((n * sphere).sum(1))) > 0.99
+    assert np.allclose(np.linalg.norm(n, axis=1), 1, atol=1e-5)
+    assert not cloud_normals(torch.zeros(2, 3), 8).any()  # too few points: none
+
+
+def test_the_committed_normals_test_model_is_the_one_write_test_model_writes(tmp_path):
+    """tests/data/energy_normals_test.bin (the C++ tests' model that reads normals) is reproducible."""
+    bin_path, parity_path = write_test_model(tmp_path / "m")
+    assert bin_path.read_bytes() == TEST_MODEL.with_suffix(".bin").read_bytes()
+    ours, committed = (json.loads(p.read_text()) for p in (parity_path, TEST_MODEL.with_name(TEST_MODEL.name + "_parity.json")))
+    assert committed["normal_neighbours"] == 8
+    for key in ("cloud", "normals", "energy", "gradient"):
+        assert np.allclose(ours[key], committed[key], rtol=1e-5, atol=1e-6), key
 
 
 def test_far_from_the_cloud_the_energy_grows_with_distance_and_sharper_at_low_noise():

@@ -1,6 +1,8 @@
 // The grasp energy runtime: the weights file, parity with the torch model on
-// the shipped weights, the pose gradient against finite differences on SE(3),
-// determinism, invariance, and no heap allocation once warm.
+// the shipped weights and on a small untrained model that reads normals (the
+// other input path, tests/data/energy_normals_test.bin), the pose gradient
+// against finite differences on SE(3), determinism, invariance, and no heap
+// allocation once warm.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <new>
 #include <random>
 
@@ -59,11 +62,14 @@ Eigen::Matrix3Xf columns(const Json& rows) {
   return m;
 }
 
-const Fixture& fixture() {
-  static const Fixture f = [] {
-    const Json j = readJsonFile(dataDir() / "energy_parity.json");
+Fixture readFixture(const std::filesystem::path& file) {
+  {
+    const Json j = readJsonFile(file);
     Fixture x;
-    x.cloud = EnergyCloud(columns(j["cloud"]));
+    // The torch model's normals where it reads them: the parity is of the energy; CloudNormals.* checks the
+    // normals themselves.
+    const bool normals = j.value("normal_neighbours", 0) > 0;
+    x.cloud = normals ? EnergyCloud(columns(j["cloud"]), columns(j["normals"])) : EnergyCloud(columns(j["cloud"]));
     for (std::size_t i = 0; i < j["t"].size(); ++i) {
       GraspPose H;
       for (int r = 0; r < 3; ++r) {
@@ -80,14 +86,42 @@ const Fixture& fixture() {
     for (const Json& p : j["raw_cloud_m"]) x.raw.push_back(pcl::PointXYZ(p[0].get<float>(), p[1].get<float>(), p[2].get<float>()));
     x.prepared = columns(j["prepared"]);
     return x;
-  }();
-  return f;
+  }
 }
 
-const GraspEnergy& shipped() {
-  static const GraspEnergy e(loadEnergyWeights(defaultEnergyWeightsPath(), GripperModel::loadDefault().name()));
-  return e;
+/// A weights file and the parity fixture export wrote with it.
+struct Model {
+  std::filesystem::path weights, fixture;
+};
+void PrintTo(const Model& m, std::ostream* os) { *os << m.weights.filename().string(); }
+const Model kShipped{defaultEnergyWeightsPath(), dataDir() / "energy_parity.json"};
+const Model kNormals{dataDir() / "energy_normals_test.bin", dataDir() / "energy_normals_test_parity.json"};
+
+const Fixture& fixture(const Model& m = kShipped) {
+  static std::map<std::string, Fixture> cache;
+  auto it = cache.find(m.fixture.string());
+  if (it == cache.end()) it = cache.emplace(m.fixture.string(), readFixture(m.fixture)).first;
+  return it->second;
 }
+
+const GraspEnergy& energy(const Model& m = kShipped) {
+  static std::map<std::string, GraspEnergy> cache;
+  auto it = cache.find(m.weights.string());
+  if (it == cache.end()) {
+    it = cache.emplace(m.weights.string(), GraspEnergy(loadEnergyWeights(m.weights, GripperModel::loadDefault().name())))
+             .first;
+  }
+  return it->second;
+}
+
+const GraspEnergy& shipped() { return energy(kShipped); }
+
+/// The model tests run on both input paths: the shipped weights and the small model that reads normals.
+class EachModel : public ::testing::TestWithParam<Model> {
+ protected:
+  const Fixture& f() const { return fixture(GetParam()); }
+  const GraspEnergy& model() const { return energy(GetParam()); }
+};
 
 float relErr(float a, float b) { return std::abs(a - b) / std::max(1.0f, std::abs(b)); }
 float relErr(const PoseTangent& a, const PoseTangent& b) { return (a - b).norm() / std::max(1.0f, b.norm()); }
@@ -168,11 +202,11 @@ TEST(EnergyCloud, PreparedLikeTraining) {
   EXPECT_LT((c.points() - f.prepared).cwiseAbs().maxCoeff(), 1e-5f);
 }
 
-TEST(GraspEnergy, MatchesTorchOnTheShippedWeights) {
-  const Fixture& f = fixture();
+TEST_P(EachModel, MatchesTorch) {
+  const Fixture& f = this->f();
   std::vector<float> e;
   std::vector<PoseTangent> g;
-  shipped().evaluate(f.cloud, f.poses, f.k, e, &g);
+  model().evaluate(f.cloud, f.poses, f.k, e, &g);
   float worst_e = 0, worst_g = 0;
   for (std::size_t i = 0; i < f.poses.size(); ++i) {
     worst_e = std::max(worst_e, relErr(e[i], f.energy[i]));
@@ -181,13 +215,13 @@ TEST(GraspEnergy, MatchesTorchOnTheShippedWeights) {
   EXPECT_LE(worst_e, 1e-4f);
   EXPECT_LE(worst_g, 1e-4f);
   std::vector<float> e_only;
-  shipped().evaluate(f.cloud, f.poses, f.k, e_only, nullptr);
+  model().evaluate(f.cloud, f.poses, f.k, e_only, nullptr);
   EXPECT_EQ(e_only, e);  // the gradient pass does not change the energy
 }
 
-TEST(GraspEnergy, GradientMatchesFiniteDifferencesOnTheManifold) {
-  const Fixture& f = fixture();
-  const GraspEnergy& model = shipped();
+TEST_P(EachModel, GradientMatchesFiniteDifferencesOnTheManifold) {
+  const Fixture& f = this->f();
+  const GraspEnergy& model = this->model();
   std::vector<float> e0;
   std::vector<PoseTangent> g;
   model.evaluate(f.cloud, f.poses, f.k, e0, &g);
@@ -214,27 +248,27 @@ TEST(GraspEnergy, GradientMatchesFiniteDifferencesOnTheManifold) {
   EXPECT_GE(good, static_cast<int>(0.95 * static_cast<double>(f.poses.size()))) << good << " of " << f.poses.size();
 }
 
-TEST(GraspEnergy, DeterministicAndIndependentOfThreadCount) {
-  const Fixture& f = fixture();
+TEST_P(EachModel, DeterministicAndIndependentOfThreadCount) {
+  const Fixture& f = this->f();
   std::vector<float> a, b;
   std::vector<PoseTangent> ga, gb;
-  shipped().evaluate(f.cloud, f.poses, f.k, a, &ga);
-  shipped().evaluate(f.cloud, f.poses, f.k, b, &gb);
+  model().evaluate(f.cloud, f.poses, f.k, a, &ga);
+  model().evaluate(f.cloud, f.poses, f.k, b, &gb);
   EXPECT_EQ(a, b);
 #ifdef _OPENMP
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   std::vector<float> c;
   std::vector<PoseTangent> gc;
-  shipped().evaluate(f.cloud, f.poses, f.k, c, &gc);
+  model().evaluate(f.cloud, f.poses, f.k, c, &gc);
   omp_set_num_threads(threads);
   EXPECT_EQ(a, c);
   for (std::size_t i = 0; i < ga.size(); ++i) EXPECT_EQ(ga[i], gc[i]);
 #endif
 }
 
-TEST(GraspEnergy, InvariantToRigidMotionsOfCloudAndGraspTogether) {
-  const Fixture& f = fixture();
+TEST_P(EachModel, InvariantToRigidMotionsOfCloudAndGraspTogether) {
+  const Fixture& f = this->f();
   const Eigen::Matrix3f Rm = Eigen::AngleAxisf(1.1f, Eigen::Vector3f(0.3f, -0.5f, 0.8f).normalized()).toRotationMatrix();
   const Eigen::Vector3f tm(0.4f, -0.2f, 0.7f);
   Eigen::Matrix3Xf moved = Rm * f.cloud.points();
@@ -245,8 +279,8 @@ TEST(GraspEnergy, InvariantToRigidMotionsOfCloudAndGraspTogether) {
     H.t = Rm * H.t + tm;
   }
   std::vector<float> a, b;
-  shipped().evaluate(f.cloud, f.poses, f.k, a, nullptr);
-  shipped().evaluate(EnergyCloud(moved), poses, f.k, b, nullptr);
+  model().evaluate(f.cloud, f.poses, f.k, a, nullptr);
+  model().evaluate(EnergyCloud(moved, model().info().normal_neighbours), poses, f.k, b, nullptr);
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LE(relErr(b[i], a[i]), 1e-4f) << i;
 }
 
@@ -310,13 +344,46 @@ TEST(GraspEnergy, FarFromTheCloudIsExpensiveAndTheScorePullsBack) {
   }
 }
 
-TEST(GraspEnergy, NoHeapAllocationOnceWarm) {
-  const Fixture& f = fixture();
+TEST_P(EachModel, NoHeapAllocationOnceWarm) {
+  const Fixture& f = this->f();
+  const GraspEnergy& model = this->model();  // the lookups build strings
   std::vector<float> e;
   std::vector<PoseTangent> g;
-  shipped().evaluate(f.cloud, f.poses, f.k, e, &g);  // warm: workspaces and outputs sized
+  model.evaluate(f.cloud, f.poses, f.k, e, &g);  // warm: workspaces and outputs sized
   const long before = g_allocations.load();
-  shipped().evaluate(f.cloud, f.poses, 0.3f, e, &g);
+  model.evaluate(f.cloud, f.poses, 0.3f, e, &g);
   // The single-k overload builds one vector of noise levels; nothing else may allocate.
   EXPECT_LE(g_allocations.load() - before, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(GraspEnergy, EachModel, ::testing::Values(kShipped, kNormals),
+                         [](const ::testing::TestParamInfo<Model>& p) { return p.index == 0 ? "Shipped" : "Normals"; });
+
+TEST(CloudNormals, AreThePlanesNormalAndAgreeWithTorch) {
+  Eigen::Matrix3Xf plane(3, 400);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const Eigen::Matrix3f tilt = Eigen::AngleAxisf(0.6f, Eigen::Vector3f(0.5f, -0.3f, 0.2f).normalized()).toRotationMatrix();
+  for (long i = 0; i < plane.cols(); ++i) plane.col(i) = tilt * Eigen::Vector3f(u(rng), u(rng), 0.0f);
+  const Eigen::Matrix3Xf n = cloudNormals(plane, 8);
+  EXPECT_GT((tilt.col(2).transpose() * n).cwiseAbs().minCoeff(), 0.999f);
+  EXPECT_TRUE(cloudNormals(plane.leftCols(2), 8).isZero());  // too few points: none
+
+  // The fixture's cloud: the same normals as torch's (as n n^T, the sign is arbitrary) but for a few points
+  // whose neighbourhood has no clear least-variance axis.
+  const Json j = readJsonFile(kNormals.fixture);
+  const Eigen::Matrix3Xf torch_n = columns(j["normals"]);
+  const Eigen::Matrix3Xf ours = cloudNormals(fixture(kNormals).cloud.points(), j["normal_neighbours"].get<int>());
+  long same = 0;
+  for (long i = 0; i < ours.cols(); ++i) {
+    const Eigen::Matrix3f a = ours.col(i) * ours.col(i).transpose(), b = torch_n.col(i) * torch_n.col(i).transpose();
+    same += (a - b).cwiseAbs().maxCoeff() < 1e-4f;
+  }
+  EXPECT_GE(same, static_cast<long>(0.99 * static_cast<double>(ours.cols()))) << same << " of " << ours.cols();
+}
+
+TEST(GraspEnergy, AModelThatReadsNormalsRefusesACloudWithout) {
+  const Fixture& f = fixture(kNormals);
+  std::vector<float> e;
+  EXPECT_THROW(energy(kNormals).evaluate(EnergyCloud(f.cloud.points()), f.poses, f.k, e, nullptr), std::invalid_argument);
 }

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <numeric>
 
+#include <Eigen/Eigenvalues>
+#include <stdexcept>
+
 #include "unidiff/common/error.hpp"
 
 namespace unidiff {
@@ -22,6 +25,42 @@ Normalisation Normalisation::fromObject(const Cloud& P, double scale_m) {
   out.centre = sum / static_cast<double>(n);
   out.scale = scale_m;
   return out;
+}
+
+Eigen::Matrix3Xf cloudNormals(const Eigen::Matrix3Xf& points, int k) {
+  const long n = points.cols();
+  Eigen::Matrix3Xf normals = Eigen::Matrix3Xf::Zero(3, n);
+  if (n < 3) return normals;
+  const long kk = std::min<long>(std::max(k, 1), n);
+  const Eigen::Matrix3Xd pd = points.cast<double>();
+  std::vector<double> d2(static_cast<std::size_t>(n));
+  std::vector<long> order(static_cast<std::size_t>(n));
+  for (long i = 0; i < n; ++i) {
+    for (long j = 0; j < n; ++j) d2[static_cast<std::size_t>(j)] = (pd.col(j) - pd.col(i)).squaredNorm();
+    std::iota(order.begin(), order.end(), 0L);
+    std::nth_element(order.begin(), order.begin() + (kk - 1), order.end(),
+                     [&](long a, long b) { return d2[static_cast<std::size_t>(a)] < d2[static_cast<std::size_t>(b)]; });
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (long u = 0; u < kk; ++u) mean += pd.col(order[static_cast<std::size_t>(u)]);
+    mean /= static_cast<double>(kk);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (long u = 0; u < kk; ++u) {
+      const Eigen::Vector3d x = pd.col(order[static_cast<std::size_t>(u)]) - mean;
+      cov.noalias() += x * x.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // eigenvalues ascending
+    normals.col(i) = eig.eigenvectors().col(0).cast<float>();
+  }
+  return normals;
+}
+
+EnergyCloud::EnergyCloud(Eigen::Matrix3Xf points, int normal_neighbours) : points_(std::move(points)) {
+  if (normal_neighbours > 0) normals_ = cloudNormals(points_, normal_neighbours);
+}
+
+EnergyCloud::EnergyCloud(Eigen::Matrix3Xf points, Eigen::Matrix3Xf normals)
+    : points_(std::move(points)), normals_(std::move(normals)) {
+  if (normals_.cols() != points_.cols()) throw std::invalid_argument("EnergyCloud: one normal per point");
 }
 
 EnergyCloud EnergyCloud::prepare(const Cloud& cloud_m, const Normalisation& n, const EnergyModelInfo& info) {
@@ -60,7 +99,7 @@ EnergyCloud EnergyCloud::prepare(const Cloud& cloud_m, const Normalisation& n, c
                               : 0;
     pts.col(i) = centroids[src];
   }
-  return EnergyCloud(std::move(pts));
+  return EnergyCloud(std::move(pts), info.normal_neighbours);
 }
 
 }  // namespace unidiff

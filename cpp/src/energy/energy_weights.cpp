@@ -157,6 +157,10 @@ EnergyWeights loadEnergyWeights(const std::filesystem::path& file, const std::st
   info.voxel = static_cast<float>(requireNumber(m, "voxel", input));
   info.max_points = requireInt(m, "max_points", input);
   info.time_frequencies = requireInt(m, "time_frequencies", input);
+  // 0 (or absent): the point MLP reads offsets only.
+  if (m.contains("normal_neighbours") && requireNumber(m, "normal_neighbours", input) != 0.0) {
+    info.normal_neighbours = requireInt(m, "normal_neighbours", input);
+  }
   if (!(info.scale_m > 0) || !(info.radius > 0) || !(info.sigma_min > 0) || !(info.sigma_max > info.sigma_min) ||
       !(info.voxel > 0) || !(info.rotation_scale > 0)) {
     throw InputError(input, "model hyper-parameters out of range");
@@ -169,7 +173,7 @@ EnergyWeights loadEnergyWeights(const std::filesystem::path& file, const std::st
   const TensorTable t(requireKey(h, "tensors", input), data, input);
   w.query_points = t.matrix("query_points", queries, 3).transpose();
   w.grasp_centre = t.matrix("grasp_centre", 3, 1);
-  w.point1 = t.dense("point1", 3, true);
+  w.point1 = t.dense("point1", info.pointInputs(), true);
   w.point2 = t.dense("point2", hidden, true);
   if (w.point1.W.rows() != hidden || w.point2.W.rows() != features) throw InputError(input, "point MLP sizes disagree with the header");
   long width = static_cast<long>(queries) * (features + 1) + 2L * info.time_frequencies;

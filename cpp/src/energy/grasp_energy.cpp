@@ -20,6 +20,11 @@ struct GraspEnergy::Workspace {
     const long h1 = w.point1.W.rows(), c = w.point2.W.rows();
     D.resize(3, max_cols);
     dD.resize(3, max_cols);
+    if (w.info.normal_neighbours > 0) {
+      In.resize(w.info.pointInputs(), max_cols);
+      dIn.resize(w.info.pointInputs(), max_cols);
+      Mn.resize(3, max_cols);
+    }
     s.resize(max_cols);
     wk.resize(max_cols);
     kernel_grad.resize(max_cols);
@@ -61,6 +66,8 @@ struct GraspEnergy::Workspace {
   long max_cols, queries;
   // One pose: neighbour offsets and the point MLP on them.
   Eigen::Matrix3Xf D, dD, q;
+  Eigen::MatrixXf In, dIn;  ///< with normals: the point MLP's input [d; m m^T entries] and its gradient
+  Eigen::Matrix3Xf Mn;      ///< with normals: each neighbour's normal in the grasp frame
   Eigen::Matrix3Xf d_cut;        ///< per query: the (K+1)-th nearest point, grasp frame / r
   Eigen::ArrayXf rho, drho;      ///< per query: r^2 / r_i^2 (1 without a cut) and dE/drho
   Eigen::ArrayXf s, wk, kernel_grad, d2;
@@ -112,6 +119,9 @@ void GraspEnergy::evaluate(const EnergyCloud& cloud, const std::vector<GraspPose
                            std::vector<float>& energies, std::vector<PoseTangent>* gradients) const {
   if (k.size() != poses.size()) throw std::invalid_argument("GraspEnergy::evaluate: one noise level per pose");
   if (cloud.size() == 0) throw std::invalid_argument("GraspEnergy::evaluate: empty cloud");
+  if (w_.info.normal_neighbours > 0 && !cloud.hasNormals()) {
+    throw std::invalid_argument("GraspEnergy::evaluate: the model reads normals and the cloud has none");
+  }
   int threads = 1;
 #ifdef _OPENMP
   threads = omp_get_max_threads();
@@ -230,7 +240,19 @@ long GraspEnergy::pointFeatures(const EnergyCloud& cloud, const GraspPose& H, Wo
     ws.s[m] = ws.D.col(m).squaredNorm() * ws.rho[nb_query[m]];
   }
   ws.wk.head(M) = (1.0f - ws.s.head(M)).max(0.0f).square();
-  ws.A1.leftCols(M).noalias() = w_.point1.W * ws.D.leftCols(M);
+  if (w_.info.normal_neighbours > 0) {
+    const Eigen::Matrix3Xf& N = cloud.normals();
+    for (long m = 0; m < M; ++m) {
+      const Eigen::Vector3f n = H.R.transpose() * N.col(nb_point[m]);
+      ws.Mn.col(m) = n;
+      auto in = ws.In.col(m);
+      in.head<3>() = ws.D.col(m);
+      in.tail<6>() << n.x() * n.x(), n.y() * n.y(), n.z() * n.z(), n.x() * n.y(), n.x() * n.z(), n.y() * n.z();
+    }
+    ws.A1.leftCols(M).noalias() = w_.point1.W * ws.In.leftCols(M);
+  } else {
+    ws.A1.leftCols(M).noalias() = w_.point1.W * ws.D.leftCols(M);
+  }
   ws.A1.leftCols(M).colwise() += w_.point1.b;
   silu(ws.A1, ws.sig1, ws.S1, M);
   ws.A2.leftCols(M).noalias() = w_.point2.W * ws.S1.leftCols(M);
@@ -331,10 +353,24 @@ void GraspEnergy::poseGradient(const EnergyCloud& cloud, const GraspPose& H, Wor
   siluBackward(ws.dH, ws.A2, ws.sig2, M);
   ws.dS1.leftCols(M).noalias() = w_.point2.W.transpose() * ws.dH.leftCols(M);
   siluBackward(ws.dS1, ws.A1, ws.sig1, M);
-  ws.dD.leftCols(M).noalias() = w_.point1.W.transpose() * ws.dS1.leftCols(M);
+  Eigen::Vector3f G = Eigen::Vector3f::Zero(), Omega = Eigen::Vector3f::Zero();
+  if (w_.info.normal_neighbours > 0) {
+    ws.dIn.leftCols(M).noalias() = w_.point1.W.transpose() * ws.dS1.leftCols(M);
+    ws.dD.leftCols(M) = ws.dIn.topRows(3).leftCols(M);
+    // m = R^T n under exp(dw) R: dm = -R^T (dw x n), so dE/ddw = R (dE/dm x m).
+    for (long m = 0; m < M; ++m) {
+      const auto f = ws.dIn.col(m).tail<6>();
+      const Eigen::Vector3f n = ws.Mn.col(m);
+      const Eigen::Vector3f dm(2.0f * n.x() * f[0] + n.y() * f[3] + n.z() * f[4],
+                               2.0f * n.y() * f[1] + n.x() * f[3] + n.z() * f[5],
+                               2.0f * n.z() * f[2] + n.x() * f[4] + n.y() * f[5]);
+      Omega += dm.cross(n);
+    }
+  } else {
+    ws.dD.leftCols(M).noalias() = w_.point1.W.transpose() * ws.dS1.leftCols(M);
+  }
   // d_m = R^T (p - R g_i - t) / r under t + dt, exp(dw) R:
   //   dd/ddt = -R^T / r,  dd/ddw = R^T [p - t]x / r, and R^T (p - t) = r d_m + g_i.
-  Eigen::Vector3f G = Eigen::Vector3f::Zero(), Omega = Eigen::Vector3f::Zero();
   for (long m = 0; m < M; ++m) {
     const Eigen::Vector3f g = ws.dD.col(m) + ws.kernel_grad[m] * ws.D.col(m);
     G += g;

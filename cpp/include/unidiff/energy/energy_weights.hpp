@@ -32,10 +32,16 @@ struct EnergyModelInfo {
   float voxel = 0.06f;       ///< voxel size clouds are down-sampled to
   int max_points = 1536;     ///< clouds are capped at this many points
   int time_frequencies = 4;  ///< sin/cos pairs of the noise-level embedding
+  /// 0: the point MLP reads a neighbour's offset (3 inputs); k > 0: also the
+  /// 6 entries of m m^T, m its surface normal (from its k nearest cloud
+  /// points) in the grasp frame (9 inputs). 0 when the file names none.
+  int normal_neighbours = 0;
   Json provenance;           ///< how the weights were made (training steps, time, validation)
 
   /// sigma(k) = sigma_min (sigma_max / sigma_min)^k.
   float sigma(float k) const;
+  /// Inputs of the point MLP per neighbour.
+  int pointInputs() const { return normal_neighbours > 0 ? 9 : 3; }
 };
 
 struct EnergyWeights {
