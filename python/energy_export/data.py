@@ -17,8 +17,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import torch
 
-from .model import SCALE_M, ModelConfig, voxel_downsample
+from .model import SCALE_M, ModelConfig, cloud_normals, voxel_downsample
 
 SUPPORT = 0.15  # normalised units (15 mm): a grasp centre this close to a cloud point is seen by the view
 PERTURBED = 2  # kind of the grasps made by perturbing a positive (many of them are still positive)
@@ -47,6 +48,7 @@ class Example:
     supported: np.ndarray  # (G,) bool
     is_part: bool
     kind: np.ndarray  # (G,) LabelledObject.kind: how each grasp was made
+    normals: np.ndarray | None = None  # (N, 3) the cloud's normals where the model reads them (computed once)
 
 
 def _labels(folder: Path, grasps: str, labels: str, meta: str) -> tuple[np.ndarray, np.ndarray, dict]:
@@ -133,5 +135,6 @@ def make_example(obj: LabelledObject, view: int | None, cfg: ModelConfig, grasp_
     sup = supported(cloud, centres)
     if is_part:  # a positive counts for the part cloud only if both pads touch it and the view sees it
         positive &= sup
+    normals = cloud_normals(torch.from_numpy(cloud), cfg.normal_neighbours).numpy() if cfg.normal_neighbours > 0 else None
     return Example(cloud=cloud, R=R.astype(np.float32), t=t.astype(np.float32), positive=positive,
-                   supported=sup, is_part=is_part, kind=obj.kind)
+                   supported=sup, is_part=is_part, kind=obj.kind, normals=normals)

@@ -165,8 +165,10 @@ class GraspEnergy(nn.Module):
     def n_queries(self) -> int:
         return int(self.query_points.shape[0])
 
-    def forward(self, R: torch.Tensor, t: torch.Tensor, k: torch.Tensor, cloud: torch.Tensor) -> torch.Tensor:
-        """Energies (B,) of poses R (B, 3, 3), t (B, 3) at noise levels k (B,) on one cloud (N, 3)."""
+    def forward(self, R: torch.Tensor, t: torch.Tensor, k: torch.Tensor, cloud: torch.Tensor,
+                normals: torch.Tensor | None = None) -> torch.Tensor:
+        """Energies (B,) of poses R (B, 3, 3), t (B, 3) at noise levels k (B,) on one cloud (N, 3); `normals`:
+        the cloud's cloud_normals where the model reads them, if already computed (else they are)."""
         cfg = self.cfg
         B, Q = R.shape[0], self.n_queries
         q = torch.einsum("bij,qj->bqi", R, self.query_points) + t[:, None, :]  # (B, Q, 3) world
@@ -186,8 +188,9 @@ class GraspEnergy(nn.Module):
             s = s * rho[..., None]
         w = torch.clamp(1.0 - s, min=0.0) ** 2
         if cfg.normal_neighbours > 0:
-            with torch.no_grad():
-                normals = cloud_normals(cloud, cfg.normal_neighbours)
+            if normals is None:
+                with torch.no_grad():
+                    normals = cloud_normals(cloud, cfg.normal_neighbours)
             m = torch.einsum("bji,bqnj->bqni", R, normals[idx[:, :, :K]])  # grasp frame
             d = torch.cat([d, normal_features(m)], dim=-1)
         h = nn.functional.silu(self.point2(nn.functional.silu(self.point1(d))))
@@ -204,11 +207,11 @@ class GraspEnergy(nn.Module):
         a = k[:, None] * self.time_freq
         return torch.cat([torch.sin(a), torch.cos(a)], dim=1)
 
-    def energy_and_grad(self, R, t, k, cloud, create_graph: bool = False):
+    def energy_and_grad(self, R, t, k, cloud, create_graph: bool = False, normals=None):
         """E (B,) and dE/dphi (B, 6) = [dE/dt, dE/dw] for the update t + dt, exp(dw) R."""
         phi = torch.zeros(R.shape[0], 6, dtype=R.dtype, requires_grad=True)
         Rp = (torch.eye(3) + skew(phi[:, 3:])) @ R  # first order in dw: exact derivative at phi = 0
-        e = self.forward(Rp, t + phi[:, :3], k, cloud)
+        e = self.forward(Rp, t + phi[:, :3], k, cloud, normals)
         (g,) = torch.autograd.grad(e.sum(), phi, create_graph=create_graph)
         return e, g
 

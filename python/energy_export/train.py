@@ -87,12 +87,13 @@ def auc(neg_scores: np.ndarray, pos_scores: np.ndarray) -> float:
 
 
 def dsm_errors(model: GraspEnergy, R0: np.ndarray, t0: np.ndarray, k: torch.Tensor, cloud: np.ndarray,
-               rng: np.random.Generator, create_graph: bool = True):
+               rng: np.random.Generator, create_graph: bool = True, normals: np.ndarray | None = None):
     """Squared errors (n, 6) of the energy's noise estimate at poses (R0, t0) perturbed at levels k; also the
-    perturbed poses and noise (R, t, z)."""
+    perturbed poses and noise (R, t, z). `normals`: the cloud's, where the model reads them and has them."""
     z = torch.from_numpy(rng.standard_normal((len(R0), 6)).astype(np.float32))
     R, t, s = perturb(torch.from_numpy(R0), torch.from_numpy(t0), k, z, model.cfg)
-    _, g = model.energy_and_grad(R, t, k, torch.from_numpy(cloud), create_graph=create_graph)
+    _, g = model.energy_and_grad(R, t, k, torch.from_numpy(cloud), create_graph=create_graph,
+                                 normals=None if normals is None else torch.from_numpy(normals))
     return (noise_estimate(g, s, model.cfg) - z) ** 2, R, t, z
 
 
@@ -102,7 +103,7 @@ def dsm_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator) 
         return None
     pick = rng.choice(pos, n)
     k = torch.from_numpy((rng.random(n) ** 1.5).astype(np.float32))  # more of the fine levels
-    return dsm_errors(model, ex.R[pick], ex.t[pick], k, ex.cloud, rng)[0].mean()
+    return dsm_errors(model, ex.R[pick], ex.t[pick], k, ex.cloud, rng, normals=ex.normals)[0].mean()
 
 
 def rank_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator,
@@ -123,17 +124,18 @@ def rank_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator,
     picks.append(rng.choice(neg, left))
     idx = np.concatenate(picks)
     e = model(torch.from_numpy(ex.R[idx]), torch.from_numpy(ex.t[idx]), torch.zeros(2 * n),
-              torch.from_numpy(ex.cloud))
+              torch.from_numpy(ex.cloud), None if ex.normals is None else torch.from_numpy(ex.normals))
     return torch.nn.functional.softplus(e[:n, None] - e[None, n:]).mean()
 
 
 def energies_at_k0(model: GraspEnergy, ex: Example, batch: int = 256) -> np.ndarray:
     out = []
     cloud = torch.from_numpy(ex.cloud)
+    normals = None if ex.normals is None else torch.from_numpy(ex.normals)
     with torch.no_grad():
         for a in range(0, len(ex.R), batch):
             R, t = torch.from_numpy(ex.R[a:a + batch]), torch.from_numpy(ex.t[a:a + batch])
-            out.append(model(R, t, torch.zeros(len(R)), cloud).numpy())
+            out.append(model(R, t, torch.zeros(len(R)), cloud, normals).numpy())
     return np.concatenate(out) if out else np.zeros(0)
 
 

@@ -205,7 +205,7 @@ def test_ranking_negatives_are_drawn_by_kind_in_the_shares_asked_for():
                  supported=np.ones(g, bool), is_part=False, kind=kind)
 
     class Recorder:
-        def __call__(self, R, t, k, cloud):
+        def __call__(self, R, t, k, cloud, normals=None):
             self.index = t[:, 0].numpy().astype(int)
             return torch.zeros(len(t))
 
