@@ -86,6 +86,10 @@ def auc(neg_scores: np.ndarray, pos_scores: np.ndarray) -> float:
     return float((r_neg - n_n * (n_n + 1) / 2) / (n_n * n_p))
 
 
+def _tensor_or_none(a: np.ndarray | None) -> torch.Tensor | None:
+    return None if a is None else torch.from_numpy(a)
+
+
 def dsm_errors(model: GraspEnergy, R0: np.ndarray, t0: np.ndarray, k: torch.Tensor, cloud: np.ndarray,
                rng: np.random.Generator, create_graph: bool = True, normals: np.ndarray | None = None):
     """Squared errors (n, 6) of the energy's noise estimate at poses (R0, t0) perturbed at levels k; also the
@@ -93,7 +97,7 @@ def dsm_errors(model: GraspEnergy, R0: np.ndarray, t0: np.ndarray, k: torch.Tens
     z = torch.from_numpy(rng.standard_normal((len(R0), 6)).astype(np.float32))
     R, t, s = perturb(torch.from_numpy(R0), torch.from_numpy(t0), k, z, model.cfg)
     _, g = model.energy_and_grad(R, t, k, torch.from_numpy(cloud), create_graph=create_graph,
-                                 normals=None if normals is None else torch.from_numpy(normals))
+                                 normals=_tensor_or_none(normals))
     return (noise_estimate(g, s, model.cfg) - z) ** 2, R, t, z
 
 
@@ -124,14 +128,14 @@ def rank_loss(model: GraspEnergy, ex: Example, n: int, rng: np.random.Generator,
     picks.append(rng.choice(neg, left))
     idx = np.concatenate(picks)
     e = model(torch.from_numpy(ex.R[idx]), torch.from_numpy(ex.t[idx]), torch.zeros(2 * n),
-              torch.from_numpy(ex.cloud), None if ex.normals is None else torch.from_numpy(ex.normals))
+              torch.from_numpy(ex.cloud), _tensor_or_none(ex.normals))
     return torch.nn.functional.softplus(e[:n, None] - e[None, n:]).mean()
 
 
 def energies_at_k0(model: GraspEnergy, ex: Example, batch: int = 256) -> np.ndarray:
     out = []
     cloud = torch.from_numpy(ex.cloud)
-    normals = None if ex.normals is None else torch.from_numpy(ex.normals)
+    normals = _tensor_or_none(ex.normals)
     with torch.no_grad():
         for a in range(0, len(ex.R), batch):
             R, t = torch.from_numpy(ex.R[a:a + batch]), torch.from_numpy(ex.t[a:a + batch])

@@ -63,30 +63,28 @@ Eigen::Matrix3Xf columns(const Json& rows) {
 }
 
 Fixture readFixture(const std::filesystem::path& file) {
-  {
-    const Json j = readJsonFile(file);
-    Fixture x;
-    // The torch model's normals where it reads them: the parity is of the energy; CloudNormals.* checks the
-    // normals themselves.
-    const bool normals = j.value("normal_neighbours", 0) > 0;
-    x.cloud = normals ? EnergyCloud(columns(j["cloud"]), columns(j["normals"])) : EnergyCloud(columns(j["cloud"]));
-    for (std::size_t i = 0; i < j["t"].size(); ++i) {
-      GraspPose H;
-      for (int r = 0; r < 3; ++r) {
-        H.t[r] = j["t"][i][static_cast<std::size_t>(r)].get<float>();
-        for (int c = 0; c < 3; ++c) H.R(r, c) = j["R"][i][static_cast<std::size_t>(r)][static_cast<std::size_t>(c)].get<float>();
-      }
-      x.poses.push_back(H);
-      x.k.push_back(j["k"][i].get<float>());
-      x.energy.push_back(j["energy"][i].get<float>());
-      PoseTangent g;
-      for (int a = 0; a < 6; ++a) g[a] = j["gradient"][i][static_cast<std::size_t>(a)].get<float>();
-      x.gradient.push_back(g);
+  const Json j = readJsonFile(file);
+  Fixture x;
+  // The torch model's normals where it reads them: the parity is of the energy; CloudNormals.* checks the
+  // normals themselves.
+  const bool normals = j.value("normal_neighbours", 0) > 0;
+  x.cloud = normals ? EnergyCloud(columns(j["cloud"]), columns(j["normals"])) : EnergyCloud(columns(j["cloud"]));
+  for (std::size_t i = 0; i < j["t"].size(); ++i) {
+    GraspPose H;
+    for (int r = 0; r < 3; ++r) {
+      H.t[r] = j["t"][i][static_cast<std::size_t>(r)].get<float>();
+      for (int c = 0; c < 3; ++c) H.R(r, c) = j["R"][i][static_cast<std::size_t>(r)][static_cast<std::size_t>(c)].get<float>();
     }
-    for (const Json& p : j["raw_cloud_m"]) x.raw.push_back(pcl::PointXYZ(p[0].get<float>(), p[1].get<float>(), p[2].get<float>()));
-    x.prepared = columns(j["prepared"]);
-    return x;
+    x.poses.push_back(H);
+    x.k.push_back(j["k"][i].get<float>());
+    x.energy.push_back(j["energy"][i].get<float>());
+    PoseTangent g;
+    for (int a = 0; a < 6; ++a) g[a] = j["gradient"][i][static_cast<std::size_t>(a)].get<float>();
+    x.gradient.push_back(g);
   }
+  for (const Json& p : j["raw_cloud_m"]) x.raw.push_back(pcl::PointXYZ(p[0].get<float>(), p[1].get<float>(), p[2].get<float>()));
+  x.prepared = columns(j["prepared"]);
+  return x;
 }
 
 /// A weights file and the parity fixture export wrote with it.

@@ -4,9 +4,9 @@
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 #include <Eigen/Eigenvalues>
-#include <stdexcept>
 
 #include "unidiff/common/error.hpp"
 
