@@ -64,6 +64,12 @@ def sample_and_label(folder: Path, points_m: np.ndarray, samples: int, seed: int
             "n_best_half": len(best_half), "collision_free": int((lab[:, cols["collision_free"]] > 0.5).sum())}
 
 
+def _q97(energies: np.ndarray) -> float:
+    """The energy below which 97% of the view's labelled positives lie: where to put an energy filter
+    (`--dual.max-energy`) for a new energy so that it passes as many positives as -2 did for the shipped one."""
+    return float(np.quantile(energies, 0.97)) if len(energies) else float("nan")
+
+
 def evaluate(data: Path, weights: Path, samples: int, views: int, log, sampler_flags: list[str] | None = None,
              max_objects: int | None = None, cloud: str = "view") -> dict:
     model = read_weights(weights)
@@ -108,6 +114,7 @@ def evaluate(data: Path, weights: Path, samples: int, views: int, log, sampler_f
         w_neg.append(wn)
         s = sampling[cat]
         report[cat] = {"auc_whole": auc(wn, wp), "auc": auc(neg, pos), "positives": len(pos), "negatives": len(neg),
+                       "positive_q97": _q97(pos),
                        "langevin_good": s["good"] / max(1, s["n"]),
                        "langevin_good_best_half": s["good_best_half"] / max(1, s["n_best_half"]),
                        "langevin_collision_free": s["collision_free"] / max(1, s["n"]), "samples": s["n"]}
@@ -115,6 +122,7 @@ def evaluate(data: Path, weights: Path, samples: int, views: int, log, sampler_f
     report["all"] = {"auc_whole": auc(np.concatenate(w_neg), np.concatenate(w_pos)),
                      "auc": auc(np.concatenate(all_neg), np.concatenate(all_pos)),
                      "positives": int(sum(len(p) for p in all_pos)), "negatives": int(sum(len(n) for n in all_neg)),
+                     "positive_q97": _q97(np.concatenate(all_pos)),
                      "langevin_good": tot["good"] / max(1, tot["n"]),
                      "langevin_good_best_half": tot["good_best_half"] / max(1, tot["n_best_half"]),
                      "langevin_collision_free": sum(sampling[c]["collision_free"] for c in sampling) / max(1, tot["n"]),
@@ -126,11 +134,12 @@ def print_report(report: dict, file=sys.stdout, cloud: str = "view") -> None:
     print(f"{'':<12} {'AUC k=0':>8} {'AUC k=0':>8} {'':>13} | Langevin on the {'partial view' if cloud == 'view' else 'whole object'}",
           file=file)
     print(f"{'category':<12} {'whole':>8} {'view':>8} {'pos':>6} {'neg':>6} | {'Langevin CF+FC':>14} {'best half':>10} "
-          f"{'CF':>6} {'samples':>8}", file=file)
+          f"{'CF':>6} {'samples':>8} {'E q97':>6}", file=file)
     for cat, r in report.items():
         print(f"{cat:<12} {r['auc_whole']:>8.3f} {r['auc']:>8.3f} {r['positives']:>6} {r['negatives']:>6} | "
               f"{r['langevin_good']:>14.2f} "
-              f"{r['langevin_good_best_half']:>10.2f} {r['langevin_collision_free']:>6.2f} {r['samples']:>8}", file=file)
+              f"{r['langevin_good_best_half']:>10.2f} {r['langevin_collision_free']:>6.2f} {r['samples']:>8} {r.get('positive_q97', float('nan')):>6.2f}", file=file)
+    print("E q97: 97% of the view's labelled positives have E(H, 0, P) below this", file=file)
     print("targets: AUC >= 0.95, Langevin CF+FC >= 0.90; " + PAPER, file=file)
 
 
