@@ -271,6 +271,65 @@ TEST(PlaceBetweenPads, ASlabSeenFromOneFaceGivesTheUnseenSideTheRestOfTheOpening
   EXPECT_TRUE(from_above[0].T_base_grasp.isApprox(centred[0].T_base_grasp));
 }
 
+TEST(Squeezes, ASlabSeenFromOneFaceSqueezesOnlyWhenItsShadowCounts) {
+  // What a dual-arm pinch across a slab from its edge sees: one face (y = 6
+  // mm, the camera 1 m along +y, square to it) and nothing of the thickness.
+  const GripperModel gripper = GripperModel::loadDefault();
+  std::vector<Eigen::Vector3d> face;
+  for (double x = -0.03; x <= 0.03 + 1e-9; x += 0.001)
+    for (double z = -0.03; z <= 0.03 + 1e-9; z += 0.001) face.emplace_back(x, 0.006, z);
+  const Eigen::Vector3d camera(0, 1.0, 0);
+  const Isometry3 T = acrossThePlate(-0.010).T_base_grasp;
+  EXPECT_NEAR(*closingExtent(gripper, face, T), 0.0, 1e-6);
+  EXPECT_FALSE(squeezes(gripper, face, T, 0.002));
+  const auto with_shadow = [&](double depth) {
+    ShadowConfig cfg;
+    cfg.depth = depth;
+    std::vector<Eigen::Vector3d> out = face;
+    for (const auto& p : occlusionShadow(face, camera, cfg).points) out.emplace_back(p.x, p.y, p.z);
+    return out;
+  };
+  // The dual-arm shadow (35 mm) spans more than the closed gap (16 mm) and
+  // the 2 mm squeeze; the single-arm one (15 mm) less.
+  EXPECT_NEAR(*closingExtent(gripper, with_shadow(ShadowConfig{}.depth_dual), T), 0.033, 0.0015);
+  EXPECT_TRUE(squeezes(gripper, with_shadow(ShadowConfig{}.depth_dual), T, 0.002));
+  EXPECT_FALSE(squeezes(gripper, with_shadow(ShadowConfig{}.depth), T, 0.002));
+}
+
+TEST(Squeezes, TheShadowCountsOnlyForClosingAxesNearUp) {
+  // The top of a wall 10 mm thick (z = 0), seen from above and in front as
+  // the rig's camera sees the table; its side faces unseen.
+  const GripperModel gripper = GripperModel::loadDefault();
+  std::vector<Eigen::Vector3d> top;
+  for (double x = 0.0; x <= 0.1 + 1e-9; x += 0.001)
+    for (double y = -0.005; y <= 0.005 + 1e-9; y += 0.001) top.emplace_back(x, y, 0.0);
+  std::vector<Eigen::Vector3d> with_shadow = top;
+  ShadowConfig dual;
+  dual.depth = dual.depth_dual;
+  for (const auto& p : occlusionShadow(top, Eigen::Vector3d(-0.7, 0, 0.9), dual).points)
+    with_shadow.emplace_back(p.x, p.y, p.z);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  // Approaching along base +x into the wall's end, closing along base z,
+  // the pads' region over its first 30 mm; then turned about the approach.
+  const auto pinch = [](double tilt_deg) {
+    Isometry3 T = Isometry3::Identity();
+    T.linear().col(0) = Eigen::Vector3d(0, 1, 0);
+    T.linear().col(1) = Eigen::Vector3d(0, 0, 1);
+    T.linear().col(2) = Eigen::Vector3d(1, 0, 0);
+    T.translation() = Eigen::Vector3d(0.03, 0, -0.010);
+    return T * Isometry3(Eigen::AngleAxisd(tilt_deg * M_PI / 180, Eigen::Vector3d::UnitZ()));
+  };
+  // Square across the top: only the shadow gives it something to squeeze.
+  EXPECT_FALSE(squeezesCreditingShadow(gripper, top, with_shadow, up, 0.0, pinch(0), 0.002));
+  EXPECT_TRUE(squeezesCreditingShadow(gripper, top, with_shadow, up, 30.0, pinch(0), 0.002));
+  EXPECT_TRUE(squeezes(gripper, with_shadow, pinch(45), 0.002));
+  // Tilted 45 degrees across the wall: the shadow counts only when the tilt is allowed;
+  // what was seen spans 7 mm.
+  EXPECT_NEAR(*closingExtent(gripper, top, pinch(45)), 0.010 * std::sqrt(0.5), 1e-3);
+  EXPECT_FALSE(squeezesCreditingShadow(gripper, top, with_shadow, up, 30.0, pinch(45), 0.002));
+  EXPECT_TRUE(squeezesCreditingShadow(gripper, top, with_shadow, up, 60.0, pinch(45), 0.002));
+}
+
 namespace {
 /// The surface of a bar lying along base x (20 cm long), `width` across (y)
 /// and 12 mm tall, centred on the origin, every 1 mm.

@@ -180,8 +180,9 @@ double halfDiagonal(const std::vector<Eigen::Vector3d>& points) {
 }  // namespace
 
 GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object,
-                                           const Cloud& target, const std::optional<Plane>& table,
-                                           const Normalisation& norm, const PlannerConfig& cfg,
+                                           const SqueezeTest& squeezed, const Cloud& target,
+                                           const std::optional<Plane>& table, const Normalisation& norm,
+                                           const PlannerConfig& cfg,
                                            std::uint64_t seed, bool on_target_only,
                                            const CollisionGuard* collision) const {
   const EnergyModelInfo& info = energy_.info();
@@ -208,7 +209,7 @@ GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vect
       a.fate.fate = Fate::OffTarget;
       continue;
     }
-    if (!squeezes(gripper(), object, a.T_base_grasp, cfg.selection.min_squeeze)) {
+    if (!squeezed(a.T_base_grasp)) {
       a.fate.fate = Fate::NothingToSqueeze;
       continue;
     }
@@ -278,7 +279,9 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   const Cloud shadow = occlusionShadow(object, camera.T_base_camera.translation(), cfg.shadow);
   const std::optional<CollisionGuard> guard = collisionGuard(g, object, shadow, norm, cfg, false);
   timer.mark("shadow");
-  Sampled s = sample(P, object, g.parts.front(), g.table, norm, cfg, seed, on_part_only, guard ? &*guard : nullptr);
+  const auto squeezed = [&](const Isometry3& T) { return squeezes(gripper(), object, T, cfg.selection.min_squeeze); };
+  Sampled s =
+      sample(P, object, squeezed, g.parts.front(), g.table, norm, cfg, seed, on_part_only, guard ? &*guard : nullptr);
   timer.mark("diffusion");
   const std::vector<Candidate>& candidates = s.candidates;
   const CloudCollider scene = occupiedSpace(collision_model_, g.scene, shadow, candidates, cfg);
@@ -354,10 +357,19 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   const std::optional<CollisionGuard> guard = collisionGuard(g, object, shadow, norm, cfg, true);
   timer.mark("shadow");
   const CollisionGuard* guard_ptr = guard ? &*guard : nullptr;
-  Sampled left = sample(P, object, regions.left, g.table, norm, per_arm, regionSeed(seed, 0), cfg.dual.on_region_only,
-                        guard_ptr);
-  Sampled right = sample(P, object, regions.right, g.table, norm, per_arm, regionSeed(seed, 1), cfg.dual.on_region_only,
-                         guard_ptr);
+  std::vector<Eigen::Vector3d> with_shadow = object;
+  for (const auto& p : shadow.points) with_shadow.emplace_back(p.x, p.y, p.z);
+  // Without a table the object stands on, there is no up to credit the shadow along.
+  const bool on_table = g.table && standsOn(object, *g.table);
+  const Eigen::Vector3d up = on_table ? g.table->normal : Eigen::Vector3d::UnitZ();
+  const double tilt = on_table ? cfg.dual.squeeze_shadow_tilt_deg : 0.0;
+  const auto squeezed = [&](const Isometry3& T) {
+    return squeezesCreditingShadow(gripper(), object, with_shadow, up, tilt, T, cfg.selection.min_squeeze);
+  };
+  Sampled left = sample(P, object, squeezed, regions.left, g.table, norm, per_arm, regionSeed(seed, 0),
+                        cfg.dual.on_region_only, guard_ptr);
+  Sampled right = sample(P, object, squeezed, regions.right, g.table, norm, per_arm, regionSeed(seed, 1),
+                         cfg.dual.on_region_only, guard_ptr);
   timer.mark("diffusion");
 
   std::vector<Candidate> both = left.candidates;

@@ -117,6 +117,9 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   auto addu = adder("dual", "Dual-arm pair selection");
   addu("samples-per-arm", u.samples_per_arm, "N, diffusion samples per target region (dual-arm tasks)");
   addu("on-region-only", u.on_region_only, "keep only grasps whose centre lands on their region (0/1)");
+  addu("squeeze-shadow-tilt", u.squeeze_shadow_tilt_deg,
+       "deg; grasps closing within this of the table's normal also count the camera's shadow as something to "
+       "squeeze (0 = what was seen only)");
   addu("max-energy", u.max_energy, "delta: a grasp is kept when E(H,0,P) and E(H,0,Pt_i) are both below it");
   addu("pair-candidates", u.pair_candidates, "reachable grasps kept per arm before pairing");
   addu("max-ik-candidates", u.max_ik_candidates, "IK is tried on at most this many grasps per arm");

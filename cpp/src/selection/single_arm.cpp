@@ -304,4 +304,12 @@ bool squeezes(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& p
   return extent && *extent >= gripper.widthMin() + min_squeeze;
 }
 
+bool squeezesCreditingShadow(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& seen,
+                             const std::vector<Eigen::Vector3d>& seen_and_shadow, const Eigen::Vector3d& up,
+                             double max_tilt_deg, const Isometry3& T_base_grasp, double min_squeeze) {
+  const bool credit =
+      max_tilt_deg > 0 && std::abs(T_base_grasp.linear().col(1).dot(up)) >= std::cos(max_tilt_deg * M_PI / 180.0);
+  return squeezes(gripper, credit ? seen_and_shadow : seen, T_base_grasp, min_squeeze);
+}
+
 }  // namespace unidiff

@@ -5,6 +5,7 @@
 // loaded models so that a channel server loads them once.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -50,7 +51,9 @@ class GraspPlanner {
 
   /// The samples of one target region (part-guided, or unconstrained for the
   /// baselines) in the base frame, and the candidates: those whose pads
-  /// squeeze some of the observed `object` (squeezes()) and, with
+  /// have something to squeeze (`squeezed`: squeezes() on the observed
+  /// `object`, or for dual-arm tasks on it and its shadow,
+  /// DualArmConfig::squeeze_shadow_tilt_deg) and, with
   /// `on_target_only`, whose centre lands on `target` (landsOnPart), each
   /// with the turn about its approach axis that narrows what lies between
   /// its pads (narrowestTurn, Candidate::turn). With a
@@ -68,9 +71,11 @@ class GraspPlanner {
   /// without moving one that lands on its region off it.
   Placed place(Sampled& s, const EnergyCloud& P, const CloudCollider& occupied, const std::vector<Eigen::Vector3d>& object,
                const Normalisation& norm, const Camera& camera, const PlannerConfig& cfg) const;
-  Sampled sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object, const Cloud& target,
-                 const std::optional<Plane>& table, const Normalisation& norm, const PlannerConfig& cfg,
-                 std::uint64_t seed, bool on_target_only, const CollisionGuard* collision) const;
+  using SqueezeTest = std::function<bool(const Isometry3& T_base_grasp)>;
+  Sampled sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object, const SqueezeTest& squeezed,
+                 const Cloud& target, const std::optional<Plane>& table, const Normalisation& norm,
+                 const PlannerConfig& cfg, std::uint64_t seed, bool on_target_only,
+                 const CollisionGuard* collision) const;
   /// The barrier that keeps samples off the scene around the object and the
   /// camera's `shadow` behind it (nullopt when cfg.diffusion.collision is off
   /// for `dual` or single-arm tasks).

@@ -30,6 +30,21 @@ namespace unidiff {
 struct DualArmConfig {
   int samples_per_arm = 96;    ///< N, diffusion samples per target region (the scene checks keep about 1 in 5)
   bool on_region_only = true;  ///< a grasp is kept only when its centre lands on its region (landsOnPart)
+  /// deg; a grasp whose closing axis lies within this of the normal of the
+  /// table the object stands on counts the camera's shadow behind the object
+  /// (ShadowConfig::depth_dual) as something to squeeze (squeezesCreditingShadow),
+  /// as the scene check counts it as occupied; 0 = what was seen only. A
+  /// slab pinched across its thickness from its edge shows the camera its
+  /// top face: the laptop base 24 mm thick, seen from above, spans less than
+  /// the closed gap between the pads, and the observed points alone refused
+  /// most of the pinches the energy proposes there. Credited at every tilt
+  /// (120 Table 2 scenes), the chosen grippers that only the shadow let
+  /// through ended with both fingers on the object in 54 of 58 within 45
+  /// degrees of vertical but in 24 of 32 beyond, 15 of 21 on basins, whose
+  /// GSR fell from 0.83 to 0.67 (README, "Crediting a slab's unseen
+  /// thickness"). Single-arm tasks count what was seen only: their shadow
+  /// (15 mm) would pass a mug handle 10 mm thick pinched across it.
+  double squeeze_shadow_tilt_deg = 45.0;
   double max_energy = -2.0;    ///< delta: both E(H,0,P) and E(H,0,Pt_i) must be below it
   int pair_candidates = 12;    ///< reachable grasps kept per arm for pairing
   int max_ik_candidates = 40;  ///< IK is tried on at most this many grasps per arm

@@ -275,4 +275,13 @@ double padsHiddenDepth(const GripperModel& gripper, const std::vector<Eigen::Vec
 bool squeezes(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp,
               double min_squeeze);
 
+/// squeezes() on `seen`, or on `seen_and_shadow` (the seen points and the
+/// camera's shadow behind them) when the closing axis (grasp y) lies within
+/// `max_tilt_deg` of `up` (unit): a slab seen from above and pinched across
+/// its thickness from its edge shows the camera one face. max_tilt_deg 0:
+/// `seen` only.
+bool squeezesCreditingShadow(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& seen,
+                             const std::vector<Eigen::Vector3d>& seen_and_shadow, const Eigen::Vector3d& up,
+                             double max_tilt_deg, const Isometry3& T_base_grasp, double min_squeeze);
+
 }  // namespace unidiff
