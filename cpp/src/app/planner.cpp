@@ -182,8 +182,7 @@ double halfDiagonal(const std::vector<Eigen::Vector3d>& points) {
 GraspPlanner::Sampled GraspPlanner::sample(const EnergyCloud& P, const std::vector<Eigen::Vector3d>& object,
                                            const SqueezeTest& squeezed, const Cloud& target,
                                            const std::optional<Plane>& table, const Normalisation& norm,
-                                           const PlannerConfig& cfg,
-                                           std::uint64_t seed, bool on_target_only,
+                                           const PlannerConfig& cfg, std::uint64_t seed, bool on_target_only,
                                            const CollisionGuard* collision) const {
   const EnergyModelInfo& info = energy_.info();
   const EnergyCloud Pt = EnergyCloud::prepare(target, norm, info);
@@ -358,7 +357,8 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
   timer.mark("shadow");
   const CollisionGuard* guard_ptr = guard ? &*guard : nullptr;
   std::vector<Eigen::Vector3d> with_shadow = object;
-  for (const auto& p : shadow.points) with_shadow.emplace_back(p.x, p.y, p.z);
+  const std::vector<Eigen::Vector3d> shadow_points = finitePoints(shadow);
+  with_shadow.insert(with_shadow.end(), shadow_points.begin(), shadow_points.end());
   // Without a table the object stands on, there is no up to credit the shadow along.
   const bool on_table = g.table && standsOn(object, *g.table);
   const Eigen::Vector3d up = on_table ? g.table->normal : Eigen::Vector3d::UnitZ();
