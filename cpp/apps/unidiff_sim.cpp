@@ -40,6 +40,10 @@ int main(int argc, char** argv) {
   app.add_option("--solver-iterations", cfg.solver_iterations, "constraint solver iterations per step")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
+  app.add_option("--close-follow", cfg.close_follow_max,
+                 "m the hand may move along its closing axis to follow its fingers as they close (0: it holds still)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.05));
 
   return runCliProgram("unidiff_sim", app, argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
@@ -82,6 +86,7 @@ int main(int argc, char** argv) {
         for (const std::string& c : o.approach_contacts) touching += (touching.empty() ? "" : ", ") + c;
         std::printf("  touching after the approach: %s\n", touching.c_str());
       }
+      std::printf("  close: the hands followed their fingers by up to %.1f mm\n", 1e3 * o.close_hand_shift);
       std::printf("  lift: the grippers kept within %.1f mm of their vertical lines\n", 1e3 * o.lift_deviation);
       std::printf("  the target moved %.3f m before the fingers closed; other objects moved by up to %.3f m\n",
                   o.target_moved_in_approach, o.others_moved);

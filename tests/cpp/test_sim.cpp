@@ -391,6 +391,37 @@ TEST(SimExecution, BothArmsLiftABarTogetherOnStraightLines) {
   EXPECT_LT(out.lift_deviation, 0.001);  // both grippers straight up, so the bar is not wrenched between them
 }
 
+TEST(SimExecution, AHandOffItsObjectFollowsItsFingersAsTheyClose) {
+  // A block 24 mm thick, too heavy for a finger to push (9.2 kg on a table with friction 1; one of
+  // 3.7 kg the finger's 20 N did push), gripped 10 mm off its middle along the closing axis: the -y
+  // finger meets the block 22 mm from the grasp frame's origin, and the +y finger closes to 8 mm on the
+  // other side, 6 mm short of the block's near face. Baxter's fingers are coupled and its arm yields,
+  // so the hand moves until both fingers press; a hand that holds still leaves the +y finger on nothing.
+  const Robot r;
+  test::TempDir dir;
+  const Eigen::Vector3d at(0.65, 0.2, kTableZ);
+  writeBoxScene(dir.path(), {{{-0.012, -0.04, 0.0}, {0.012, 0.04, 0.08}}}, at, "mug");
+  const SceneTruth truth = loadSceneTruth(dir.path());
+  const GraspPlan plan{false, {topDownGrasp(r, Arm::Left, at + Eigen::Vector3d(0.010, 0, 0.08), 0.03)}};
+  auto run = [&](double follow) {
+    SimConfig cfg;
+    cfg.object_density = 60000;
+    cfg.table_object_friction = 1.0;
+    cfg.close_follow_max = follow;
+    return GraspSimulation(truth, r.model, r.gripper, cfg).execute(plan);
+  };
+  const SimOutcome follows = run(SimConfig().close_follow_max), holds = run(0.0);
+  EXPECT_NEAR(follows.target_mass, 9.2, 0.1);
+  ASSERT_EQ(follows.contacts.size(), 1u);
+  EXPECT_NE(follows.lost_in, "close") << toJson(follows).dump();  // both fingers press after the close
+  EXPECT_GT(follows.close_hand_shift, 0.002);
+  EXPECT_LE(follows.close_hand_shift, SimConfig().close_follow_max);
+  EXPECT_LT(follows.contacts[0].width, 0.026);  // the fingers closed on the block's 24 mm, not past it
+  EXPECT_EQ(holds.close_hand_shift, 0.0);
+  EXPECT_EQ(holds.lost_in, "close") << toJson(holds).dump();
+  EXPECT_EQ(holds.contacts[0].pos_y, 0);
+}
+
 TEST(SimCli, MissingResultFileIsOneLineAndNonZero) {
   test::TempDir dir;
   writeMugScene(dir.path());

@@ -333,9 +333,13 @@ void BaxterMultiBody::setGripperTarget(Arm arm, double width, double width_rate)
 }
 
 double BaxterMultiBody::gripperWidth(Arm arm) const {
+  return gripper_.widthMin() + fingerOpening(arm, 1) + fingerOpening(arm, -1);
+}
+
+double BaxterMultiBody::fingerOpening(Arm arm, int side) const {
   const ArmIndices& a = arms_[static_cast<std::size_t>(arm)];
-  return gripper_.widthMin() + a.finger_sign_pos_y * body_->getJointPos(a.finger_pos_y) +
-         a.finger_sign_neg_y * body_->getJointPos(a.finger_neg_y);
+  return side > 0 ? a.finger_sign_pos_y * body_->getJointPos(a.finger_pos_y)
+                  : a.finger_sign_neg_y * body_->getJointPos(a.finger_neg_y);
 }
 
 void BaxterMultiBody::updateLinkTransforms() const {

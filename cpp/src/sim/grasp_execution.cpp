@@ -46,6 +46,7 @@ Json toJson(const SimOutcome& o) {
           {"lift_deviation", o.lift_deviation},
           {"via_ik_solved", o.via_ik_solved},
           {"others_moved", o.others_moved},
+          {"close_hand_shift", o.close_hand_shift},
           {"target_moved_in_approach", o.target_moved_in_approach},
           {"target_mass", o.target_mass},
           {"target_hulls", o.target_hulls},
@@ -154,7 +155,7 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
     return r.q;
   };
 
-  std::vector<ArmMove> to_via, to_pregrasp, approach, hold_still;
+  std::vector<ArmMove> to_via, to_pregrasp, approach;
   bool via_phase = cfg.via_height > 0;
   for (const ArmGrasp& g : plan.grasps) {
     const ArmJoints start = robot_.neutral(g.arm);
@@ -172,7 +173,6 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
     to_via.push_back({{start, via}});
     to_pregrasp.push_back({{via, g.pregrasp}});
     approach.push_back({{g.pregrasp, g.grasp}});
-    hold_still.push_back({{g.grasp, g.grasp}});
   }
   if (via_phase) phase("via", cfg.via_duration, to_via, openAt, false);
   phase("pregrasp", cfg.pregrasp_duration, to_pregrasp, openAt, false);
@@ -186,30 +186,56 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
   out.target_moved_in_approach = static_cast<double>((target->getCenterOfMassPosition() - target_start).length());
   // Close along a minimum-jerk ramp to fully closed: the object, not the
   // target, stops the fingers, which then squeeze with their force limit.
-  phase("close", cfg.close_duration, hold_still,
-        [&](std::size_t k, double t) {
-          const auto [s, ds] = minimumJerk(t, cfg.close_duration);
-          const double span = gripper_.widthMin() - plan.grasps[k].open_width;
-          return std::pair<double, double>(plan.grasps[k].open_width + s * span, ds * span);
-        },
-        false);
+  // The hand follows its fingers along the closing axis (close_follow_*): a
+  // shift of the grasp frame along its y, solved by IK from the current target.
+  std::vector<Isometry3> T_closed;  // each grasp frame's target as the fingers closed
+  std::vector<ArmJoints> q_closed;
+  std::vector<double> shift(plan.grasps.size(), 0.0);
+  for (const ArmGrasp& g : plan.grasps) {
+    T_closed.push_back(g.T_base_grasp);
+    q_closed.push_back(g.grasp);
+  }
+  const long follow_every = std::max(1L, std::lround(cfg.close_follow_interval / cfg.time_step));
+  const long close_steps = std::lround(cfg.close_duration / cfg.time_step);
+  for (long i = 1; i <= close_steps; ++i) {
+    const auto [s, ds] = minimumJerk(static_cast<double>(i) * cfg.time_step, cfg.close_duration);
+    for (std::size_t k = 0; k < plan.grasps.size(); ++k) {
+      const ArmGrasp& g = plan.grasps[k];
+      if (cfg.close_follow_max > 0 && i % follow_every == 0) {
+        const double midpoint = (baxter_->fingerOpening(g.arm, 1) - baxter_->fingerOpening(g.arm, -1)) / 2;
+        const double next = std::clamp(shift[k] + cfg.close_follow_gain * midpoint, -cfg.close_follow_max, cfg.close_follow_max);
+        const Isometry3 T = g.T_base_grasp * Isometry3(Eigen::Translation3d(0, next, 0));
+        if (const IkResult r = solveIk(robot_, ws, g.arm, T, ik, &q_closed[k]); r.solved()) {
+          shift[k] = next;
+          T_closed[k] = T;
+          q_closed[k] = r.q;
+        }
+      }
+      baxter_->setArmTarget(g.arm, q_closed[k], ArmJoints::Zero());
+      const double span = gripper_.widthMin() - g.open_width;
+      baxter_->setGripperTarget(g.arm, g.open_width + s * span, ds * span);
+    }
+    advance();
+  }
+  for (const double d : shift) out.close_hand_shift = std::max(out.close_hand_shift, std::abs(d));
   if (!holding()) out.lost_in = "close";
 
   // ---- lift: the grasp frame raised along base z on a straight line (IK waypoints
   // lift_step apart, seeded with the grasp joints), or in one joint-space move
   std::vector<ArmMove> lift, held;
   out.lift_ik_solved = true;
-  for (const ArmGrasp& g : plan.grasps) {
+  for (std::size_t k = 0; k < plan.grasps.size(); ++k) {
+    const ArmGrasp& g = plan.grasps[k];
     const Eigen::Vector3d up(0, 0, cfg.lift_height);
     std::vector<ArmJoints> points;
     if (cfg.lift_step > 0) {
-      CartesianPath path = cartesianPath(robot_, ws, g.arm, g.T_base_grasp, g.grasp, up, cfg.lift_step, ik);
+      CartesianPath path = cartesianPath(robot_, ws, g.arm, T_closed[k], q_closed[k], up, cfg.lift_step, ik);
       out.lift_ik_solved = out.lift_ik_solved && path.solved;
       points = std::move(path.waypoints);
     } else {
-      points = {g.grasp, raised(g, g.T_base_grasp, cfg.lift_height, g.grasp, out.lift_ik_solved)};
+      points = {q_closed[k], raised(g, T_closed[k], cfg.lift_height, q_closed[k], out.lift_ik_solved)};
     }
-    const Eigen::Vector3d from = g.T_base_grasp.translation();
+    const Eigen::Vector3d from = T_closed[k].translation();
     out.lift_deviation = std::max(out.lift_deviation, deviationFromLine(robot_, ws, g.arm, points, from, from + up));
     held.push_back({{points.back(), points.back()}});
     lift.push_back({std::move(points)});

@@ -57,6 +57,9 @@ class BaxterMultiBody {
   void setGripperTarget(Arm arm, double width, double width_rate);
   /// The current pad gap (m).
   double gripperWidth(Arm arm) const;
+  /// How far the finger on `side` (+1: +y of the grasp frame, -1: -y) stands
+  /// open from its closed position (m, 0 to the finger's travel).
+  double fingerOpening(Arm arm, int side) const;
 
   /// Joint torques that cancel gravity on the robot's own links at its current
   /// pose, added for the next step only (call it before every step).

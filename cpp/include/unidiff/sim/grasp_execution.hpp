@@ -4,8 +4,10 @@
 // Every arm starts at neutral, the arms used move (minimum-jerk in joint
 // space) to the pre-grasp joints, then to the grasp joints (the approach
 // along the grasp frame's +z), close the fingers from open_width with their
-// limited force, lift the grasp frame 0.15 m straight up along base +z (IK
-// waypoints, SimConfig::lift_step) and hold 2 s; an arm not used stays at neutral.
+// limited force, the hand following its fingers along the closing axis
+// (SimConfig::close_follow_max), lift the grasp frame 0.15 m straight up along
+// base +z (IK waypoints, SimConfig::lift_step) and hold 2 s; an arm not used
+// stays at neutral.
 // Success: the target's centre of mass ends at least success_lift (0.10 m)
 // above where it rested after the settle phase, and the target touches both
 // fingers of every gripper used.
@@ -61,6 +63,9 @@ struct SimOutcome {
   /// arms knocked on the way (the planner checks the gripper at the grasp
   /// pose and the arm's links on the path, not the gripper on the way).
   double others_moved = 0;
+  /// Largest move of a hand along its closing axis while the fingers closed
+  /// (m; SimConfig::close_follow_max).
+  double close_hand_shift = 0;
   double target_moved_in_approach = 0;  ///< m the target's centre of mass moved before the fingers closed
   double target_mass = 0;          ///< kg
   std::size_t target_hulls = 0;    ///< convex pieces of the target's shape

@@ -124,6 +124,21 @@ struct SimConfig {
   double approach_duration = 1.0;
   /// Fingers from open_width to closed; the motors then keep squeezing.
   double close_duration = 0.8;
+  /// While the fingers close, the hand follows them along its closing axis
+  /// (m it may move from the planned grasp; 0: it holds the planned pose).
+  /// Baxter's fingers are coupled (the URDF's mimic joint) and its
+  /// series-elastic arm yields to them: a parallel gripper squeezes with
+  /// equal and opposite finger forces, and when one finger meets the object
+  /// first the hand moves until the other one does. The simulator drives the
+  /// fingers independently and the arms stiffly, so a finger that met an
+  /// object held still (by the table's friction, or by the other arm's
+  /// gripper) stopped there while the other closed on nothing. Each
+  /// close_follow_interval the hand's target moves by close_follow_gain of
+  /// the offset of the fingers' midpoint from the grasp frame's origin
+  /// (IK, seeded with the current target).
+  double close_follow_max = 0.015;
+  double close_follow_gain = 0.3;
+  double close_follow_interval = 0.01;
   /// Grasp -> lifted joints.
   double lift_duration = 1.5;
   /// Held still in the air.
