@@ -140,6 +140,39 @@ TEST_F(WidestPair, TheWidestPairHoldingTheObjectWinsAPairInTheAirDoesNot) {
   EXPECT_EQ(counts.visited, 2);  // the pair in the air, then the winner; the narrow one is never evaluated
 }
 
+TEST_F(WidestPair, TwoUprightPinchesGoBeforeAWiderPairOfLevelOnes) {
+  // Pinching the bar from its side, approaching along base x, closing along base z: the lower pad
+  // carries the weight on its face.
+  const auto side = [&](double y, double upright_tilt_deg) {
+    Isometry3 T = Isometry3::Identity();
+    T.linear().col(0) = Eigen::Vector3d(0, 1, 0);
+    T.linear().col(1) = Eigen::Vector3d(0, 0, 1);
+    T.linear().col(2) = Eigen::Vector3d(1, 0, 0);
+    T.translation() = Eigen::Vector3d(0, y, 0) - T.linear() * model.gripper().graspCentre();
+    const PadContacts pc = findPadContacts(model.gripper(), bar, T, model.gripper().widthMax(), contacts);
+    PairCandidate c{T, 0.0, pc.plus, std::nullopt};
+    c.contacts.insert(c.contacts.end(), pc.minus.begin(), pc.minus.end());
+    c.upright = closesWithin(T, Eigen::Vector3d::UnitZ(), upright_tilt_deg);
+    return c;
+  };
+  EXPECT_TRUE(side(0.10, 45).upright);
+  EXPECT_FALSE(side(0.10, 0).upright);
+  EXPECT_FALSE(at(0.18).upright);
+  EXPECT_TRUE(closesWithin(topGrasp(model.gripper(), Eigen::Vector3d::Zero()), Eigen::Vector3d::UnitX(), 1.0));
+  const auto both = choose({at(0.18), side(0.10, 45)}, {at(-0.18), side(-0.10, 45)});
+  ASSERT_TRUE(both.has_value());
+  EXPECT_EQ(both->left, 1u);
+  EXPECT_EQ(both->right, 1u);
+  EXPECT_NEAR(both->distance, 0.20, 1e-9);
+  EXPECT_GT(both->epsilon, 1e-3);
+  // One upright gripper is not enough: the widest pair wins; so it does with the tier off.
+  const auto one = choose({at(0.18), side(0.10, 45)}, {at(-0.18), side(-0.10, 0)});
+  ASSERT_TRUE(one.has_value());
+  EXPECT_EQ(one->left, 0u);
+  EXPECT_EQ(one->right, 0u);
+  EXPECT_EQ(choose({at(0.18), side(0.10, 0)}, {at(-0.18), side(-0.10, 0)})->left, 0u);
+}
+
 TEST_F(WidestPair, GrippersTooCloseCollideAndNoPairIsLeft) {
   // 4 cm apart along the bar: the 4.2 cm wide pads overlap.
   EXPECT_FALSE(choose({at(0.02)}, {at(-0.02)}).has_value());

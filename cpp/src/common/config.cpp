@@ -120,6 +120,9 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
   addu("squeeze-shadow-tilt", u.squeeze_shadow_tilt_deg,
        "deg; grasps closing within this of the table's normal also count the camera's shadow as something to "
        "squeeze (0 = what was seen only)");
+  addu("upright-tilt", u.upright_tilt_deg,
+       "deg; pairs whose two grippers close within this of vertical are visited first, widest first (0 = widest "
+       "first only)");
   addu("max-energy", u.max_energy, "delta: a grasp is kept when E(H,0,P) and E(H,0,Pt_i) are both below it");
   addu("pair-candidates", u.pair_candidates, "reachable grasps kept per arm before pairing");
   addu("max-ik-candidates", u.max_ik_candidates, "IK is tried on at most this many grasps per arm");

@@ -119,7 +119,13 @@ std::optional<PairChoice> widestStablePair(const std::vector<PairCandidate>& lef
                                            const ForceClosureConfig& fc, PairCounts* counts,
                                            const ArmPairCheck& arms) {
   return firstPair(
-      left, right, model, clearance, counts, arms, [](const PairChoice& x, const PairChoice& y) { return x.distance > y.distance; },
+      left, right, model, clearance, counts, arms,
+      [&](const PairChoice& x, const PairChoice& y) {
+        const bool ux = left[x.left].upright && right[x.right].upright;
+        const bool uy = left[y.left].upright && right[y.right].upright;
+        if (ux != uy) return ux;
+        return x.distance > y.distance;
+      },
       [&](PairChoice& p) {
         p.epsilon = pairEpsilon(left[p.left], right[p.right], centre, characteristic_length, fc);
         return p.epsilon > fc.min_epsilon;
@@ -151,6 +157,7 @@ DualArmSelection selectDualArm(const std::vector<Candidate>& left, const std::ve
       PairCandidate c{grasp.T_base_grasp, grasp.energy, padContacts(gripper, object, grasp.T_base_grasp, stability),
                       std::nullopt};
       c.motion = executedMotion(robot, kept[a].solution[k]);
+      c.upright = closesWithin(grasp.T_base_grasp, Eigen::Vector3d::UnitZ(), cfg.upright_tilt_deg);
       offered[a].push_back(std::move(c));
     }
   }

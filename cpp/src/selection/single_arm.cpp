@@ -304,11 +304,14 @@ bool squeezes(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& p
   return extent && *extent >= gripper.widthMin() + min_squeeze;
 }
 
+bool closesWithin(const Isometry3& T_base_grasp, const Eigen::Vector3d& axis, double max_tilt_deg) {
+  return max_tilt_deg > 0 && std::abs(T_base_grasp.linear().col(1).dot(axis)) >= std::cos(max_tilt_deg * M_PI / 180.0);
+}
+
 bool squeezesCreditingShadow(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& seen,
                              const std::vector<Eigen::Vector3d>& seen_and_shadow, const Eigen::Vector3d& up,
                              double max_tilt_deg, const Isometry3& T_base_grasp, double min_squeeze) {
-  const bool credit =
-      max_tilt_deg > 0 && std::abs(T_base_grasp.linear().col(1).dot(up)) >= std::cos(max_tilt_deg * M_PI / 180.0);
+  const bool credit = closesWithin(T_base_grasp, up, max_tilt_deg);
   return squeezes(gripper, credit ? seen_and_shadow : seen, T_base_grasp, min_squeeze);
 }
 

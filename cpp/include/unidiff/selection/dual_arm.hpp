@@ -45,6 +45,16 @@ struct DualArmConfig {
   /// thickness"). Single-arm tasks count what was seen only: their shadow
   /// (15 mm) would pass a mug handle 10 mm thick pinched across it.
   double squeeze_shadow_tilt_deg = 45.0;
+  /// deg; the pair stage visits first the pairs whose two grippers both
+  /// close within this of vertical (base z: a pinch whose lower pad carries
+  /// the weight on its face, not by friction), widest first, then the rest,
+  /// widest first; 0 = widest first only (the paper's rule). Of the pairs
+  /// chosen widest first on Table 2's keyboards and laptops, such pairs
+  /// lifted 22 of 24 (13 of 14 on held-out scenes), the others 19 of 33 (16
+  /// of 21); visited first, GSR 0.83 -> 0.89 on the 120 scenes, 0.82 ->
+  /// 0.89 on 80 held-out ones, 0.85 both on 40 fresh ones (README,
+  /// "Upright pinches first").
+  double upright_tilt_deg = 45.0;
   double max_energy = -2.0;    ///< delta: both E(H,0,P) and E(H,0,Pt_i) must be below it
   int pair_candidates = 12;    ///< reachable grasps kept per arm for pairing
   int max_ik_candidates = 40;  ///< IK is tried on at most this many grasps per arm
@@ -67,6 +77,7 @@ struct PairCandidate {
   double energy = 0;              ///< E(H, 0, P)
   std::vector<Contact> contacts;  ///< both pads' patches (findPadContacts), base frame
   std::optional<ArmMotion> motion;  ///< when set (both of a pair), the two arms' links are checked along it
+  bool upright = false;  ///< closes within DualArmConfig::upright_tilt_deg of base z (closesWithin)
 };
 
 /// The arms' links in the pair stage: checked against each other along the
@@ -99,7 +110,8 @@ std::optional<PairChoice> lowestEnergyPair(const std::vector<PairCandidate>& lef
 
 /// The widest pair (distance between the gripper centres) whose open
 /// grippers are at least `clearance` m apart and whose contacts are in force
-/// closure about `centre` (epsilon > fc.min_epsilon); nullopt when none is.
+/// closure about `centre` (epsilon > fc.min_epsilon), visiting the pairs of
+/// two upright candidates first; nullopt when none is.
 std::optional<PairChoice> widestStablePair(const std::vector<PairCandidate>& left, const std::vector<PairCandidate>& right,
                                            const GripperCollisionModel& model, double clearance,
                                            const Eigen::Vector3d& centre, double characteristic_length,

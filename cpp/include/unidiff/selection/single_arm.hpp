@@ -275,6 +275,10 @@ double padsHiddenDepth(const GripperModel& gripper, const std::vector<Eigen::Vec
 bool squeezes(const GripperModel& gripper, const std::vector<Eigen::Vector3d>& points, const Isometry3& T_base_grasp,
               double min_squeeze);
 
+/// True when the grasp's closing axis (its y) lies within `max_tilt_deg` of
+/// `axis` (unit, either sign); never for max_tilt_deg <= 0.
+bool closesWithin(const Isometry3& T_base_grasp, const Eigen::Vector3d& axis, double max_tilt_deg);
+
 /// squeezes() on `seen`, or on `seen_and_shadow` (the seen points and the
 /// camera's shadow behind them) when the closing axis (grasp y) lies within
 /// `max_tilt_deg` of `up` (unit): a slab seen from above and pinched across
