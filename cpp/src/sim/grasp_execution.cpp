@@ -112,12 +112,16 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
     }
     return true;
   };
-  // Moves every used arm from `from` to `to` and the fingers along `width(t)`
-  // over `duration`; from `check` on, notes the phase in which the grasp is lost.
+  // Moves every used arm along `moves` and the fingers along `width(t)` over
+  // `duration`, calling `before_step(i)` (if given, where it may change the
+  // moves) before each step i = 1, 2, ...; from `check` on, notes the phase in
+  // which the grasp is lost.
   auto phase = [&](const char* name, double duration, const std::vector<ArmMove>& moves,
-                   const std::function<std::pair<double, double>(std::size_t, double)>& width, bool check) {
+                   const std::function<std::pair<double, double>(std::size_t, double)>& width, bool check,
+                   const std::function<void(long)>& before_step = {}) {
     const long steps = std::lround(duration / cfg.time_step);
     for (long i = 1; i <= steps; ++i) {
+      if (before_step) before_step(i);
       const double t = static_cast<double>(i) * cfg.time_step;
       const auto [s, ds] = minimumJerk(t, duration);
       for (std::size_t k = 0; k < plan.grasps.size(); ++k) {
@@ -186,37 +190,33 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
   out.target_moved_in_approach = static_cast<double>((target->getCenterOfMassPosition() - target_start).length());
   // Close along a minimum-jerk ramp to fully closed: the object, not the
   // target, stops the fingers, which then squeeze with their force limit.
-  // The hand follows its fingers along the closing axis (close_follow_*): a
-  // shift of the grasp frame along its y, solved by IK from the current target.
-  std::vector<Isometry3> T_closed;  // each grasp frame's target as the fingers closed
-  std::vector<ArmJoints> q_closed;
+  // The hand follows its fingers along the closing axis (close_follow_*):
+  // grasp k's frame shifted by shift[k] along its y, solved by IK from the
+  // current target, is what the arm holds.
   std::vector<double> shift(plan.grasps.size(), 0.0);
-  for (const ArmGrasp& g : plan.grasps) {
-    T_closed.push_back(g.T_base_grasp);
-    q_closed.push_back(g.grasp);
-  }
+  auto shifted = [&](std::size_t k, double by) { return plan.grasps[k].T_base_grasp * Isometry3(Eigen::Translation3d(0, by, 0)); };
+  std::vector<ArmMove> closing;
+  for (const ArmGrasp& g : plan.grasps) closing.push_back({{g.grasp, g.grasp}});
   const long follow_every = std::max(1L, std::lround(cfg.close_follow_interval / cfg.time_step));
-  const long close_steps = std::lround(cfg.close_duration / cfg.time_step);
-  for (long i = 1; i <= close_steps; ++i) {
-    const auto [s, ds] = minimumJerk(static_cast<double>(i) * cfg.time_step, cfg.close_duration);
+  auto follow = [&](long i) {
+    if (!(cfg.close_follow_max > 0) || i % follow_every != 0) return;
     for (std::size_t k = 0; k < plan.grasps.size(); ++k) {
-      const ArmGrasp& g = plan.grasps[k];
-      if (cfg.close_follow_max > 0 && i % follow_every == 0) {
-        const double midpoint = (baxter_->fingerOpening(g.arm, 1) - baxter_->fingerOpening(g.arm, -1)) / 2;
-        const double next = std::clamp(shift[k] + cfg.close_follow_gain * midpoint, -cfg.close_follow_max, cfg.close_follow_max);
-        const Isometry3 T = g.T_base_grasp * Isometry3(Eigen::Translation3d(0, next, 0));
-        if (const IkResult r = solveIk(robot_, ws, g.arm, T, ik, &q_closed[k]); r.solved()) {
-          shift[k] = next;
-          T_closed[k] = T;
-          q_closed[k] = r.q;
-        }
+      const Arm arm = plan.grasps[k].arm;
+      const double midpoint = (baxter_->fingerOpening(arm, 1) - baxter_->fingerOpening(arm, -1)) / 2;
+      const double next = std::clamp(shift[k] + cfg.close_follow_gain * midpoint, -cfg.close_follow_max, cfg.close_follow_max);
+      if (const IkResult r = solveIk(robot_, ws, arm, shifted(k, next), ik, &closing[k].points.front()); r.solved()) {
+        shift[k] = next;
+        closing[k].points = {r.q, r.q};
       }
-      baxter_->setArmTarget(g.arm, q_closed[k], ArmJoints::Zero());
-      const double span = gripper_.widthMin() - g.open_width;
-      baxter_->setGripperTarget(g.arm, g.open_width + s * span, ds * span);
     }
-    advance();
-  }
+  };
+  phase("close", cfg.close_duration, closing,
+        [&](std::size_t k, double t) {
+          const auto [s, ds] = minimumJerk(t, cfg.close_duration);
+          const double span = gripper_.widthMin() - plan.grasps[k].open_width;
+          return std::pair<double, double>(plan.grasps[k].open_width + s * span, ds * span);
+        },
+        false, follow);
   for (const double d : shift) out.close_hand_shift = std::max(out.close_hand_shift, std::abs(d));
   if (!holding()) out.lost_in = "close";
 
@@ -227,15 +227,17 @@ SimOutcome GraspSimulation::execute(const GraspPlan& plan, const std::function<v
   for (std::size_t k = 0; k < plan.grasps.size(); ++k) {
     const ArmGrasp& g = plan.grasps[k];
     const Eigen::Vector3d up(0, 0, cfg.lift_height);
+    const Isometry3 T_closed = shifted(k, shift[k]);
+    const ArmJoints& q_closed = closing[k].points.front();
     std::vector<ArmJoints> points;
     if (cfg.lift_step > 0) {
-      CartesianPath path = cartesianPath(robot_, ws, g.arm, T_closed[k], q_closed[k], up, cfg.lift_step, ik);
+      CartesianPath path = cartesianPath(robot_, ws, g.arm, T_closed, q_closed, up, cfg.lift_step, ik);
       out.lift_ik_solved = out.lift_ik_solved && path.solved;
       points = std::move(path.waypoints);
     } else {
-      points = {q_closed[k], raised(g, T_closed[k], cfg.lift_height, q_closed[k], out.lift_ik_solved)};
+      points = {q_closed, raised(g, T_closed, cfg.lift_height, q_closed, out.lift_ik_solved)};
     }
-    const Eigen::Vector3d from = T_closed[k].translation();
+    const Eigen::Vector3d from = T_closed.translation();
     out.lift_deviation = std::max(out.lift_deviation, deviationFromLine(robot_, ws, g.arm, points, from, from + up));
     held.push_back({{points.back(), points.back()}});
     lift.push_back({std::move(points)});
