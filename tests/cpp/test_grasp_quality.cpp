@@ -142,6 +142,12 @@ TEST(SelectionOrder, RisksFirstThenAPadPatchThenEnergy) {
   };
   cfg.min_patch_area = 3e-4;  // the default
   EXPECT_EQ(selectionOrder(cs, cfg), (std::vector<std::size_t>{3, 2, 5, 1, 0, 4}));
+  // The first tier is what stops the planner drawing more batches (SelectionConfig::extra_rounds).
+  const std::vector<bool> first_tier = {false, false, true, true, false, true};
+  for (std::size_t i = 0; i < cs.size(); ++i) EXPECT_EQ(wellPlaced(cs[i], cfg), first_tier[i]) << i;
+  EXPECT_EQ(risks(cs[0], cfg), 1);
+  EXPECT_EQ(risks(cs[4], cfg), 2);
+  EXPECT_EQ(risks(Candidate{}, cfg), 0);  // unmeasured: no risk
   cfg.min_patch_area = 0;  // energy alone within the risks
   EXPECT_EQ(selectionOrder(cs, cfg), (std::vector<std::size_t>{1, 3, 2, 5, 0, 4}));
 }

@@ -123,17 +123,15 @@ std::vector<Eigen::Vector3d> guardedPoints(const Cloud& scene, const std::vector
   return out;
 }
 
-/// What the candidates' grippers are checked against: the scene cloud plus
-/// the camera's shadow behind the object, cropped to where the grippers are
-/// or may be centred to.
-CloudCollider occupiedSpace(const GripperCollisionModel& model, const Cloud& scene, const Cloud& shadow,
-                            const std::vector<Candidate>& candidates, const PlannerConfig& cfg) {
+/// What the candidates' grippers are checked against (a CloudCollider on
+/// it): the scene cloud plus the camera's shadow behind the object, cropped
+/// to where the grippers are or may be centred to.
+Cloud occupiedSpace(const GripperModel& gripper, const Cloud& scene, const Cloud& shadow,
+                    const std::vector<Candidate>& candidates, const PlannerConfig& cfg) {
   Cloud occupied = scene;
   occupied += shadow;
-  const double approach = cfg.collision.approach_step > 0 ? model.gripper().pregraspDistance() : 0.0;
-  return CloudCollider(model,
-                       cropToGrippers(occupied, candidates, model.gripper(), cfg.selection.placement.max_shift, approach),
-                       cfg.collision);
+  const double approach = cfg.collision.approach_step > 0 ? gripper.pregraspDistance() : 0.0;
+  return cropToGrippers(occupied, candidates, gripper, cfg.selection.placement.max_shift, approach);
 }
 
 }  // namespace
@@ -147,6 +145,8 @@ namespace {
 
 /// Mixes the run's seed into a distinct stream per target region.
 std::uint64_t regionSeed(std::uint64_t seed, std::size_t region) { return seed + 0x9E3779B97F4A7C15ull * region; }
+/// ... and per batch of samples (SelectionConfig::extra_rounds); batch 0 is the run's seed.
+std::uint64_t roundSeed(std::uint64_t seed, int batch) { return seed + 0xD1B54A32D192ED03ull * std::uint64_t(batch); }
 
 /// The object lies above the plane (its lowest observed point at most 2 cm
 /// below it, for depth noise): the plane is what it stands on, not a wall.
@@ -225,6 +225,14 @@ void GraspPlanner::Sampled::noteFates(const std::vector<CandidateFate>& fates) {
   for (std::size_t i = 0; i < candidates.size() && i < fates.size(); ++i) all[candidates[i].sample].fate = fates[i];
 }
 
+void GraspPlanner::Sampled::append(Sampled&& more) {
+  for (Candidate& c : more.candidates) c.sample += all.size();
+  all.insert(all.end(), more.all.begin(), more.all.end());
+  candidates.insert(candidates.end(), more.candidates.begin(), more.candidates.end());
+  on_part += more.on_part;
+  target = std::move(more.target);
+}
+
 std::optional<CollisionGuard> GraspPlanner::collisionGuard(const GroundedScene& g,
                                                          const std::vector<Eigen::Vector3d>& object,
                                                          const Cloud& shadow, const Normalisation& norm,
@@ -279,33 +287,68 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
   const std::optional<CollisionGuard> guard = collisionGuard(g, object, shadow, norm, cfg, false);
   timer.mark("shadow");
   const auto squeezed = [&](const Isometry3& T) { return squeezes(gripper(), object, T, cfg.selection.min_squeeze); };
-  Sampled s =
-      sample(P, object, squeezed, g.parts.front(), g.table, norm, cfg, seed, on_part_only, guard ? &*guard : nullptr);
-  timer.mark("diffusion");
-  const std::vector<Candidate>& candidates = s.candidates;
-  const CloudCollider scene = occupiedSpace(collision_model_, g.scene, shadow, candidates, cfg);
-  timer.mark("scene_collider");
-  const Placed placed = place(s, P, scene, object, norm, camera, cfg);
-  if (cfg.method == GraspMethod::PartGuided) {  // the risks selectSingleArm orders by
-    const std::vector<Eigen::Vector3d> part = finitePoints(g.parts.front());
-    const std::vector<Eigen::Vector3d> rest = offPartPoints(object, part, cfg.selection.off_part_gap);
-    const std::vector<Eigen::Vector3d> dense =
-        cfg.selection.patch_on_part ? onPartPoints(finitePoints(g.object_dense), part, cfg.selection.off_part_gap)
+  const bool guided = cfg.method == GraspMethod::PartGuided;
+  // The risks selectSingleArm orders part-guided candidates by.
+  const std::vector<Eigen::Vector3d> part = guided ? finitePoints(g.parts.front()) : std::vector<Eigen::Vector3d>{};
+  const std::vector<Eigen::Vector3d> rest = guided ? offPartPoints(object, part, cfg.selection.off_part_gap)
+                                                   : std::vector<Eigen::Vector3d>{};
+  const std::vector<Eigen::Vector3d> dense =
+      !guided ? std::vector<Eigen::Vector3d>{}
+      : cfg.selection.patch_on_part ? onPartPoints(finitePoints(g.object_dense), part, cfg.selection.off_part_gap)
                                     : finitePoints(g.object_dense);
-    for (Candidate& c : s.candidates) {
+  const auto measureRisks = [&](std::vector<Candidate>& cs) {
+    for (Candidate& c : cs) {
       c.off_part = nearestDistance(rest, c.T_base_grasp * gripper().graspCentre());
       c.pads_hidden = padsHiddenDepth(gripper(), object, camera.T_base_camera.translation(), c.T_base_grasp,
                                       cfg.selection.hidden_ray_radius);
       c.patch_area = largestPatchArea(gripper(), dense, c.T_base_grasp, cfg.stability.contacts.patch_tolerance);
     }
-  }
-  timer.mark("centring");
+  };
   const ArmCollider arm_links(robot_, g.scene, cfg.selection.arm_links, &gripper());
   timer.mark("arm_collider");
-  const SingleArmSelection sel =
-      selectSingleArm(candidates, scene, robot_, gripper().pregraspDistance(), cfg.selection, &arm_links);
-  timer.mark("selection");
 
+  // A batch of samples, placed between their pads and measured, joins the
+  // pool, and the selection is made over the pool; part-guided tasks draw
+  // another batch while the choice is not wellPlaced (or there is none).
+  const int max_batches = 1 + (guided ? std::max(0, cfg.selection.extra_rounds) : 0);
+  Sampled s;
+  Placed placed;
+  std::optional<CloudCollider> scene;
+  SingleArmSelection sel, first;  // over every batch drawn; over the first alone
+  int batches = 0;
+  while (batches < max_batches) {
+    Sampled batch = sample(P, object, squeezed, g.parts.front(), g.table, norm, cfg, roundSeed(seed, batches),
+                           on_part_only, guard ? &*guard : nullptr);
+    ++batches;
+    timer.mark("diffusion");
+    std::vector<Candidate> pool = s.candidates;
+    pool.insert(pool.end(), batch.candidates.begin(), batch.candidates.end());
+    scene.emplace(collision_model_, occupiedSpace(gripper(), g.scene, shadow, pool, cfg), cfg.collision);
+    timer.mark("scene_collider");
+    const Placed p = place(batch, P, *scene, object, norm, camera, cfg);
+    placed.turned += p.turned;
+    placed.moved += p.moved;
+    if (guided) measureRisks(batch.candidates);
+    timer.mark("centring");
+    s.append(std::move(batch));
+    sel = selectSingleArm(s.candidates, *scene, robot_, gripper().pregraspDistance(), cfg.selection, &arm_links);
+    timer.mark("selection");
+    if (batches == 1) first = sel;
+    if (sel.chosen && (!guided || wellPlaced(s.candidates[*sel.chosen], cfg.selection))) break;
+  }
+  if (batches > 1 && first.chosen && !(sel.chosen && wellPlaced(s.candidates[*sel.chosen], cfg.selection))) {
+    // No batch gave a well-placed grasp: the first batch's choice stands. The
+    // pool's would be another grasp of the same tier with a lower energy,
+    // which within a tier does not predict a lift (taking it: Table 1's 210
+    // scenes and 140 held out, 6 trials won and 4 lost; README).
+    if (sel.chosen) sel.fates[*sel.chosen].fate = Fate::Reachable;
+    sel.fates[*first.chosen] = first.fates[*first.chosen];
+    sel.chosen = first.chosen;
+    sel.solution = first.solution;
+  }
+  const std::vector<Candidate>& candidates = s.candidates;
+
+  r.candidates.emplace_back("rounds", batches);
   r.candidates.emplace_back("samples", static_cast<long long>(s.all.size()));
   r.candidates.emplace_back("on_part", s.on_part);
   r.candidates.emplace_back(on_part_only ? "on_part_squeezed" : "squeezed",
@@ -374,7 +417,7 @@ void GraspPlanner::planDual(const GroundedScene& g, const Camera& camera, const 
 
   std::vector<Candidate> both = left.candidates;
   both.insert(both.end(), right.candidates.begin(), right.candidates.end());
-  const CloudCollider scene = occupiedSpace(collision_model_, g.scene, shadow, both, cfg);
+  const CloudCollider scene(collision_model_, occupiedSpace(gripper(), g.scene, shadow, both, cfg), cfg.collision);
   timer.mark("scene_collider");
   const Placed placed[] = {place(left, P, scene, object, norm, camera, cfg), place(right, P, scene, object, norm, camera, cfg)};
   timer.mark("centring");

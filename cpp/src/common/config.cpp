@@ -101,6 +101,9 @@ void addConfigOptions(CLI::App& app, PlannerConfig& cfg) {
        "(as deep as the shadow: beyond it the scene check has nothing to test against)");
   adds("min-patch-area", cfg.selection.min_patch_area,
        "m^2; single arm: among grasps of as many risks, those whose larger pad patch on the object is this large go first (0 = off)");
+  adds("extra-rounds", cfg.selection.extra_rounds,
+       "part-guided single arm: when the chosen grasp runs a risk or pads a small patch, sample up to this many "
+       "more batches and choose again over all (0 = one batch)");
   adds("patch-on-part", cfg.selection.patch_on_part,
        "measure that patch on the part's points only, not on the rest of the object (0/1)");
   adds("min-squeeze", cfg.selection.min_squeeze, "m; what lies between the pads must be this much wider than their closed gap");

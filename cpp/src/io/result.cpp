@@ -36,7 +36,8 @@ Json toJson(const Result& r) {
   Json candidates = Json::object();
   for (const auto& [stage, n] : r.candidates) candidates[stage] = n;
   Json timing = Json::object();
-  for (const auto& [stage, ms] : r.timing_ms) timing[stage] = ms;
+  for (const auto& [stage, ms] : r.timing_ms)  // a stage run more than once (another batch of samples) sums
+    timing[stage] = timing.contains(stage) ? timing[stage].get<double>() + ms : ms;
   Json doc = {{"type", Result::kType}, {"version", Result::kVersion}, {"id", r.id}, {"mode", toString(r.mode)},
               {"status", toString(r.status)}, {"grasps", grasps}, {"candidates", candidates}, {"timing_ms", timing},
               {"grounding", r.grounding}, {"selection", r.selection}};

@@ -104,13 +104,20 @@ std::optional<ArmSolution> reachGrasp(const RobotModel& robot, KinematicsWorkspa
   return best;
 }
 
+int risks(const Candidate& c, const SelectionConfig& cfg) {
+  return int(!(c.off_part >= cfg.part_clearance)) + int(!(c.pads_hidden <= cfg.max_hidden_depth));
+}
+
+bool wellPlaced(const Candidate& c, const SelectionConfig& cfg) {
+  return risks(c, cfg) == 0 && c.patch_area >= cfg.min_patch_area;
+}
+
 std::vector<std::size_t> selectionOrder(const std::vector<Candidate>& candidates, const SelectionConfig& cfg) {
   std::vector<std::size_t> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
   const auto key = [&](std::size_t i) {
     const Candidate& c = candidates[i];
-    const int risks = int(!(c.off_part >= cfg.part_clearance)) + int(!(c.pads_hidden <= cfg.max_hidden_depth));
-    return std::make_tuple(risks, !(c.patch_area >= cfg.min_patch_area), c.energy);
+    return std::make_tuple(risks(c, cfg), !(c.patch_area >= cfg.min_patch_area), c.energy);
   };
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
   return order;

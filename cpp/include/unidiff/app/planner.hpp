@@ -64,6 +64,8 @@ class GraspPlanner {
     std::vector<Candidate> candidates;  ///< Candidate::sample indexes `all`
     /// Writes each candidate's fate (the selection's, one per candidate) onto its sample.
     void noteFates(const std::vector<CandidateFate>& fates);
+    /// Adds another batch of the same region's samples (its candidates' `sample` renumbered).
+    void append(Sampled&& more);
     long on_part = 0;
     EnergyCloud target;  ///< the region's Pt as the energy reads it
   };

@@ -97,6 +97,19 @@ struct SelectionConfig {
   /// arm's candidates and then the pairs by it left Table 2 where it was
   /// (GSR 0.51 against 0.52 over 120 scenes, 17 won, 18 lost).
   double min_patch_area = 3e-4;
+  /// Part-guided single-arm: when the grasp selection chose runs a risk or
+  /// pads a patch smaller than min_patch_area (or none was reachable), up to
+  /// this many more batches of samples are drawn (fresh seeds) and the
+  /// selection is made again over all of them, stopping at the first
+  /// wellPlaced choice; when no batch gives one, the first batch's choice
+  /// stands (README, "Another batch when the choice is poor"). Which grasps
+  /// of a part pad a large patch the energy leaves to chance (it has learned
+  /// no rotation about the approach axis): of the 25 Table 1 scenes whose
+  /// choice padded a small patch, 11 failed, and planned with other seeds 9
+  /// and 8 of the 25 chose a large one. The first batch uses the run's seed,
+  /// so a plan that stops there is what one batch gives. 0 = one batch, as
+  /// the baselines always take.
+  int extra_rounds = 2;
   /// Measure that patch on the part only (the dense points of P within
   /// off_part_gap of Pt): a pad pressing on a mug's body beside the handle
   /// does not count. Measured on all of P, the order won 12 trials and lost
@@ -205,6 +218,14 @@ struct SingleArmSelection {
   long ik_tried = 0;                   ///< candidates given to IK
   std::vector<CandidateFate> fates;    ///< per candidate
 };
+
+/// How many of the two risks `c` runs (SelectionConfig::part_clearance,
+/// max_hidden_depth); an unmeasured candidate runs none.
+int risks(const Candidate& c, const SelectionConfig& cfg);
+
+/// `c` runs no risk and its larger pad patch is at least min_patch_area: the
+/// first tier of selectionOrder.
+bool wellPlaced(const Candidate& c, const SelectionConfig& cfg);
 
 /// The order selectSingleArm tries `candidates` in: fewest of the two risks
 /// first (SelectionConfig::part_clearance, max_hidden_depth), within that
