@@ -8,9 +8,10 @@ seeds 5000 + trial, each with its own instance, pose, distractors and depth
 noise), the binary's default flags and seeds; the filter baseline on the
 first three of each category. The floors are the issue's, 0.95 over all
 140, and a regression floor of 0.80 (four misses of 20) in every category.
-Measured on the 2-core AMD EPYC development VM: part hit 0.986, CFR 0.979
-(138 and 137 of 140); the lowest categories mug (0.95 and 0.95) and kettle
-(CFR 0.90). The planner before pads hidden 15 mm (not 30) behind the
+Measured on the 2-core AMD EPYC development VM: part hit 0.986, CFR 0.971
+(138 and 136 of 140); the lowest categories mug (0.95 and 0.90) and kettle
+(CFR 0.90). Before the extra batches of samples (SelectionConfig::
+extra_rounds) CFR was 0.979, mug 0.95. The planner before pads hidden 15 mm (not 30) behind the
 visible surface counted as a risk gave 0.986 and 0.957 here, and 0.99 and
 0.99 on the earlier development VM (another CPU, whose maths differs in the
 last bits). CTest runs this file (label "pipeline", 6 minutes);
