@@ -1,49 +1,59 @@
-"""Another batch of samples when the first one's choice pads a small patch
-(SelectionConfig::extra_rounds), on a Table 1 scene where it matters.
+"""Another batch of samples when the first one's choice is poorly placed
+(SelectionConfig::extra_rounds), on Table 1's mugs: which way the pads meet a
+handle the energy leaves to chance (README, "Another batch when the choice is
+poor").
 
-mug_013 (scene seed 5013, sampler seed 13, as the benchmark runs it): every
-candidate of the first 128 samples that an arm reaches closes on the
-handle with a pad patch below 3 cm^2, and that grasp drops the mug in the
-simulator. The third batch offers a grasp with a larger patch, which lifts it.
-mug_029: no batch of three offers one, and the first batch's choice stands.
+Which mug's first batch chooses poorly depends on the last bits of the CPU's
+arithmetic (on the VM of the Table 1 run it was mug_013; on the next one,
+another CPU, it was not), so the test plans the Table 1 mugs in turn until one
+draws more batches and finds a well-placed grasp in them, and checks that
+scene's one-batch plan against it. That the first batch's grasp stands when no
+batch gives a well-placed one is CTest's
+Cli.WhenNoBatchIsWellPlacedTheFirstBatchsGraspStands; whether the extra
+batches lift more mugs is the benchmark's to say (Table 1 in the README).
 """
 import json
+
+import pytest
 
 from unidiffgrasp.bench.single_arm import run_trial
 
 from test_binary_handoff import grasp_exe
 
-PATCH_M2 = 3e-4  # --selection.min-patch-area
+# SelectionConfig defaults: --selection.min-patch-area, part-clearance, max-hidden-depth
+PATCH_M2, CLEARANCE_M, HIDDEN_M = 3e-4, 0.012, 0.015
+MUG_TRIALS = 30  # Table 1's
 
 
-def _plan(root, trial, extra, tag, sim=True):
-    out = run_trial("mug", trial, ["part-guided"], root, extra, part_reach=0.02, tag=tag, sim=sim)["part-guided"]
-    result = json.loads((root / f"mug_{trial:03d}" / f"result_part-guided{tag}.json").read_text())
-    return out, result
+def _plan(root, trial, extra, tag):
+    run_trial("mug", trial, ["part-guided"], root, extra, part_reach=0.02, tag=tag)
+    return json.loads((root / f"mug_{trial:03d}" / f"result_part-guided{tag}.json").read_text())
 
 
-def test_a_mug_whose_first_batch_pads_small_patches_gets_a_second_that_lifts_it(tmp_path):
+def _well_placed(selection):
+    """wellPlaced of selection/single_arm.hpp from result.json (null: unmeasured, infinite)."""
+    off, hidden, patch = selection["off_part_m"], selection["pads_hidden_m"], selection["patch_area_m2"]
+    return ((off is None or off >= CLEARANCE_M) and (hidden is not None and hidden <= HIDDEN_M)
+            and (patch is None or patch >= PATCH_M2))
+
+
+def test_a_poorly_placed_first_choice_draws_batches_until_a_grasp_is_well_placed(tmp_path):
     grasp_exe()  # fails clearly when the binary is not built
-    one, one_result = _plan(tmp_path, 13, ["--selection.extra-rounds", "0"], "_one_batch")
-    more, more_result = _plan(tmp_path, 13, [], "")
-    print(f"one batch: patch {one_result['selection']['patch_area_m2'] * 1e4:.1f} cm^2, lifted {one['lifted']}; "
-          f"{more_result['candidates']['rounds']} batches: patch {more_result['selection']['patch_area_m2'] * 1e4:.1f} "
-          f"cm^2, lifted {more['lifted']}")
-    assert one_result["candidates"]["rounds"] == 1 and one_result["candidates"]["samples"] == 128
-    assert one_result["selection"]["patch_area_m2"] < PATCH_M2
-    assert not one["lifted"]
-    # The default draws more batches, stops at the first choice in the first tier, and counts every sample.
-    rounds = more_result["candidates"]["rounds"]
-    assert 2 <= rounds <= 3 and more_result["candidates"]["samples"] == 128 * rounds
-    assert more_result["selection"]["patch_area_m2"] >= PATCH_M2
-    assert more["part_hit"] and more["collision_free"] and more["lifted"]
-
-
-def test_when_no_batch_pads_a_large_patch_the_first_batchs_grasp_stands(tmp_path):
-    grasp_exe()
-    _, one = _plan(tmp_path, 29, ["--selection.extra-rounds", "0"], "_one_batch", sim=False)
-    _, more = _plan(tmp_path, 29, [], "", sim=False)
-    assert one["selection"]["patch_area_m2"] < PATCH_M2
-    assert more["candidates"]["rounds"] == 3 and more["candidates"]["samples"] == 3 * 128
-    assert more["grasps"][0]["T_base_grasp"] == one["grasps"][0]["T_base_grasp"]
-    assert more["grasps"][0]["joint_positions"] == one["grasps"][0]["joint_positions"]
+    for trial in range(MUG_TRIALS):
+        more = _plan(tmp_path, trial, [], "")
+        rounds = more["candidates"]["rounds"]
+        assert 1 <= rounds <= 3 and more["candidates"]["samples"] == 128 * rounds
+        if rounds == 1:  # it stops at the first batch only when that batch's choice is well placed
+            assert more["status"] == "ok" and _well_placed(more["selection"]), (trial, more["selection"])
+        elif more["status"] == "ok" and _well_placed(more["selection"]):
+            break
+    else:
+        pytest.fail(f"no Table 1 mug of {MUG_TRIALS} found a well-placed grasp in an extra batch")
+    one = _plan(tmp_path, trial, ["--selection.extra-rounds", "0"], "_one_batch")
+    assert one["candidates"]["rounds"] == 1 and one["candidates"]["samples"] == 128
+    print(f"mug_{trial:03d}: {rounds} batches, patch {more['selection']['patch_area_m2'] * 1e4:.1f} cm^2; one batch: "
+          f"{one['status']}, selection {one.get('selection')}")
+    # The first batch's choice is the one-batch plan's (batch 0 uses the run's seed): none, or poorly placed.
+    if one["status"] == "ok":
+        assert not _well_placed(one["selection"])
+        assert more["grasps"][0]["T_base_grasp"] != one["grasps"][0]["T_base_grasp"]

@@ -40,6 +40,40 @@ Json taskJson(const BoxScene& s) {
               {"camera", cameraToJson(s.camera)}};
 }
 
+/// Every diffusion sample of every batch drawn (--diffusion.samples 128 each)
+/// before selection in `samples` (--samples-json): a rigid pose, a finite
+/// energy, and as many at each stage of the funnel as `res` counts.
+void expectFunnelOfEverySample(const Json& res, const Json& samples) {
+  const Json& n = res["candidates"];
+  const int rounds = n["rounds"].get<int>();
+  EXPECT_EQ(samples["type"], "unidiffgrasp.samples");
+  ASSERT_EQ(samples["samples"].size(), 128u * rounds);
+  EXPECT_EQ(n["samples"].get<int>(), 128 * rounds);
+  int on_part = 0;
+  std::map<std::string, int> fates;  // how far each sample got: the funnel's counts, sample by sample
+  for (const Json& sample : samples["samples"]) {
+    const Eigen::Matrix4d T = requireMatrix4(sample, "T_base_grasp", "samples.json");
+    EXPECT_LT((T.topLeftCorner<3, 3>().transpose() * T.topLeftCorner<3, 3>() - Eigen::Matrix3d::Identity()).norm(), 1e-6);
+    EXPECT_TRUE(std::isfinite(sample["energy"].get<double>()));
+    on_part += sample["on_part"].get<bool>();
+    ++fates[sample["fate"].get<std::string>()];
+    if (sample["fate"] == "unreachable") {
+      EXPECT_FALSE(sample["why"].get<std::string>().empty());
+    }
+  }
+  EXPECT_EQ(on_part, n["on_part"].get<int>());
+  EXPECT_EQ(fates["off_target"], 128 * rounds - n["on_part"].get<int>());
+  EXPECT_EQ(fates["nothing_to_squeeze"], n["on_part"].get<int>() - n["on_part_squeezed"].get<int>());
+  EXPECT_EQ(fates["collides"] + fates["collides_on_approach"],
+            n["on_part_squeezed"].get<int>() - n["collision_free"].get<int>());
+  EXPECT_EQ(fates["chosen"], n["chosen"].get<int>());
+  // Reachable: a later batch's grasp passed over for the first batch's (at most one, and only then).
+  EXPECT_LE(fates["reachable"], rounds > 1 ? 1 : 0);
+  EXPECT_EQ(fates["unreachable"] + fates["reachable"], n["ik_tried"].get<int>() - n["chosen"].get<int>());
+  EXPECT_EQ(fates["ik_not_tried"], n["collision_free"].get<int>() - n["ik_tried"].get<int>());
+  EXPECT_EQ(fates.count("above_energy_threshold"), 0u);  // a dual-arm stage
+}
+
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -79,33 +113,11 @@ TEST_F(Cli, TaskRunsGroundingThenDiffusionAndSelection) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json res = readJsonFile(dir / "result.json");
   EXPECT_EQ(res["type"], "unidiffgrasp.result");
-  // Every diffusion sample before selection: a rigid pose, a finite energy, and as many on the part as the
-  // result's funnel counts.
-  const Json samples = readJsonFile(dir / "samples.json");
-  EXPECT_EQ(samples["type"], "unidiffgrasp.samples");
-  ASSERT_EQ(samples["samples"].size(), 128u);
-  int on_part = 0;
-  std::map<std::string, int> fates;  // how far each sample got: the funnel's counts, sample by sample
-  for (const Json& sample : samples["samples"]) {
-    const Eigen::Matrix4d T = requireMatrix4(sample, "T_base_grasp", "samples.json");
-    EXPECT_LT((T.topLeftCorner<3, 3>().transpose() * T.topLeftCorner<3, 3>() - Eigen::Matrix3d::Identity()).norm(), 1e-6);
-    EXPECT_TRUE(std::isfinite(sample["energy"].get<double>()));
-    on_part += sample["on_part"].get<bool>();
-    ++fates[sample["fate"].get<std::string>()];
-    if (sample["fate"] == "unreachable") {
-      EXPECT_FALSE(sample["why"].get<std::string>().empty());
-    }
-  }
-  EXPECT_EQ(on_part, res["candidates"]["on_part"].get<int>());
   const Json& n = res["candidates"];
-  EXPECT_EQ(fates["off_target"], 128 - n["on_part"].get<int>());
-  EXPECT_EQ(fates["nothing_to_squeeze"], n["on_part"].get<int>() - n["on_part_squeezed"].get<int>());
-  EXPECT_EQ(fates["collides"] + fates["collides_on_approach"],
-            n["on_part_squeezed"].get<int>() - n["collision_free"].get<int>());
-  EXPECT_EQ(fates["chosen"], n["chosen"].get<int>());
-  EXPECT_EQ(fates["unreachable"], n["ik_tried"].get<int>() - n["chosen"].get<int>());
-  EXPECT_EQ(fates["ik_not_tried"], n["collision_free"].get<int>() - n["ik_tried"].get<int>());
-  EXPECT_EQ(fates.count("above_energy_threshold") + fates.count("reachable"), 0u);  // dual-arm stages
+  const int rounds = n["rounds"].get<int>();
+  EXPECT_GE(rounds, 1);
+  EXPECT_LE(rounds, 3);
+  expectFunnelOfEverySample(res, readJsonFile(dir / "samples.json"));
   ASSERT_TRUE(std::filesystem::exists(dir / "grippers.ply"));
   if (!res["grasps"].empty()) {
     EXPECT_EQ(readSceneCloud(dir / "grippers.ply").cloud.size(), 56u);  // 7 boxes x 8 corners
@@ -117,8 +129,7 @@ TEST_F(Cli, TaskRunsGroundingThenDiffusionAndSelection) {
   if (res["status"] == "no_grasp") {
     EXPECT_FALSE(res["reason"].get<std::string>().empty());
   }
-  EXPECT_EQ(res["candidates"]["samples"].get<int>(), 128);  // --diffusion.samples default
-  EXPECT_LE(res["candidates"]["collision_free"].get<int>(), 128);
+  EXPECT_LE(n["collision_free"].get<int>(), n["on_part_squeezed"].get<int>());
   EXPECT_TRUE(res["timing_ms"].contains("plan.diffusion"));
   EXPECT_EQ(res["grounding"]["method"], "part-guided");
   EXPECT_GT(res["candidates"]["object_points"].get<int>(), 200);
@@ -127,6 +138,29 @@ TEST_F(Cli, TaskRunsGroundingThenDiffusionAndSelection) {
   EXPECT_EQ(res["grounding"]["camera"], "task");
   const cv::Mat img = cv::imread((dir / "render.png").string());
   EXPECT_EQ(img.cols, halfScene().camera.width);
+}
+
+TEST_F(Cli, WhenNoBatchIsWellPlacedTheFirstBatchsGraspStands) {
+  // No grasp pads a 1 m^2 patch: the plan draws all three batches, and the
+  // grasp it writes is the one of its first batch alone.
+  const auto plan = [&](const std::string& extra_rounds, const std::string& name) {
+    std::vector<std::string> args{"--task", (dir / "task.json").string(), "--selection.min-patch-area", "1",
+                                  "--samples-json", (dir / (name + "_samples.json")).string()};
+    if (!extra_rounds.empty()) args.insert(args.end(), {"--selection.extra-rounds", extra_rounds});
+    const RunResult r = grasp(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::filesystem::rename(dir / "result.json", dir / (name + ".json"));
+    return readJsonFile(dir / (name + ".json"));
+  };
+  const Json one = plan("0", "one"), three = plan("", "three");
+  ASSERT_EQ(one["status"], "ok") << one.dump();
+  ASSERT_EQ(three["status"], "ok") << three.dump();
+  EXPECT_EQ(one["candidates"]["rounds"], 1);
+  EXPECT_EQ(three["candidates"]["rounds"], 3);
+  EXPECT_EQ(three["grasps"][0]["T_base_grasp"], one["grasps"][0]["T_base_grasp"]);
+  EXPECT_EQ(three["grasps"][0]["joint_positions"], one["grasps"][0]["joint_positions"]);
+  expectFunnelOfEverySample(one, readJsonFile(dir / "one_samples.json"));
+  expectFunnelOfEverySample(three, readJsonFile(dir / "three_samples.json"));
 }
 
 TEST_F(Cli, TwoFlagCommandUsesTheRigCameraAndRecoversTheObject) {

@@ -141,7 +141,8 @@ enum class Fate {
   CollidesOnApproach,  ///< ... or on its straight approach from the pre-grasp
   NotTried,            ///< clear, but IK was not tried (enough were found, or the IK budget ran out)
   Unreachable,         ///< no arm reaches it along a clear path (why says how)
-  Reachable,           ///< reached, not chosen (dual-arm: offered to the pair stage)
+  Reachable,           ///< reached, not chosen (dual-arm: offered to the pair stage; single-arm: passed over
+                       ///< for the first batch's choice, SelectionConfig::extra_rounds)
   Chosen,
 };
 const char* toString(Fate f);
