@@ -4,11 +4,12 @@ handle the energy leaves to chance (README, "Another batch when the choice is
 poor").
 
 Which mug's first batch chooses poorly depends on the last bits of the CPU's
-arithmetic (on the VM of the Table 1 run it was mug_013; on the next one,
-another CPU, it was not), so the test plans the Table 1 mugs in turn until one
-draws more batches and finds a well-placed grasp in them, and checks that
-scene's one-batch plan against it. That the first batch's grasp stands when no
-batch gives a well-placed one is CTest's
+arithmetic (this test once planned mug_013, whose one-batch grasp dropped the
+mug on the VM of the earlier Table 1 run and lifts it on the current one,
+another CPU; there the first mug found is mug_001), so the test plans the
+Table 1 mugs in turn until one draws more batches and finds a well-placed
+grasp in them, and checks that scene's one-batch plan against it. That the
+first batch's grasp stands when no batch gives a well-placed one is CTest's
 Cli.WhenNoBatchIsWellPlacedTheFirstBatchsGraspStands; whether the extra
 batches lift more mugs is the benchmark's to say (Table 1 in the README).
 """
