@@ -21,21 +21,12 @@ from unidiffgrasp.bench.single_arm import run_trial
 
 from test_binary_handoff import grasp_exe
 
-# SelectionConfig defaults: --selection.min-patch-area, part-clearance, max-hidden-depth
-PATCH_M2, CLEARANCE_M, HIDDEN_M = 3e-4, 0.012, 0.015
 MUG_TRIALS = 30  # Table 1's
 
 
 def _plan(root, trial, extra, tag):
     run_trial("mug", trial, ["part-guided"], root, extra, part_reach=0.02, tag=tag)
     return json.loads((root / f"mug_{trial:03d}" / f"result_part-guided{tag}.json").read_text())
-
-
-def _well_placed(selection):
-    """wellPlaced of selection/single_arm.hpp from result.json (null: unmeasured, infinite)."""
-    off, hidden, patch = selection["off_part_m"], selection["pads_hidden_m"], selection["patch_area_m2"]
-    return ((off is None or off >= CLEARANCE_M) and (hidden is not None and hidden <= HIDDEN_M)
-            and (patch is None or patch >= PATCH_M2))
 
 
 def test_a_poorly_placed_first_choice_draws_batches_until_a_grasp_is_well_placed(tmp_path):
@@ -45,8 +36,8 @@ def test_a_poorly_placed_first_choice_draws_batches_until_a_grasp_is_well_placed
         rounds = more["candidates"]["rounds"]
         assert 1 <= rounds <= 3 and more["candidates"]["samples"] == 128 * rounds
         if rounds == 1:  # it stops at the first batch only when that batch's choice is well placed
-            assert more["status"] == "ok" and _well_placed(more["selection"]), (trial, more["selection"])
-        elif more["status"] == "ok" and _well_placed(more["selection"]):
+            assert more["status"] == "ok" and more["selection"]["well_placed"], (trial, more["selection"])
+        elif more["status"] == "ok" and more["selection"]["well_placed"]:
             break
     else:
         pytest.fail(f"no Table 1 mug of {MUG_TRIALS} found a well-placed grasp in an extra batch")
@@ -56,5 +47,5 @@ def test_a_poorly_placed_first_choice_draws_batches_until_a_grasp_is_well_placed
           f"{one['status']}, selection {one.get('selection')}")
     # The first batch's choice is the one-batch plan's (batch 0 uses the run's seed): none, or poorly placed.
     if one["status"] == "ok":
-        assert not _well_placed(one["selection"])
+        assert not one["selection"]["well_placed"]
         assert more["grasps"][0]["T_base_grasp"] != one["grasps"][0]["T_base_grasp"]

@@ -148,23 +148,6 @@ std::uint64_t regionSeed(std::uint64_t seed, std::size_t region) { return seed +
 /// ... and per batch of samples (SelectionConfig::extra_rounds); batch 0 is the run's seed.
 std::uint64_t roundSeed(std::uint64_t seed, int batch) { return seed + 0xD1B54A32D192ED03ull * std::uint64_t(batch); }
 
-/// Makes `first`'s choice (of the first batch alone) the choice of `pool`
-/// (over every batch): the pool's own choice becomes Reachable, passed over,
-/// and the funnel's counts are those of the fates, whatever rank the first
-/// batch's grasp had in the pool's order.
-void standFirstChoice(SingleArmSelection& pool, const SingleArmSelection& first) {
-  if (pool.chosen) pool.fates[*pool.chosen].fate = Fate::Reachable;
-  pool.fates[*first.chosen] = first.fates[*first.chosen];
-  pool.chosen = first.chosen;
-  pool.solution = first.solution;
-  const auto past = [&](Fate stage) {
-    return static_cast<long>(std::count_if(pool.fates.begin(), pool.fates.end(),
-                                           [&](const CandidateFate& f) { return f.fate >= stage; }));
-  };
-  pool.collision_free = past(Fate::NotTried);
-  pool.ik_tried = past(Fate::Unreachable);
-}
-
 /// The object lies above the plane (its lowest observed point at most 2 cm
 /// below it, for depth noise): the plane is what it stands on, not a wall.
 bool standsOn(const std::vector<Eigen::Vector3d>& object, const Plane& plane) {
@@ -391,7 +374,8 @@ void GraspPlanner::plan(const GroundedScene& g, const Camera& camera, const Plan
                                                               : "fewest_risks_then_energy"},
                    {"off_part_m", chosen.off_part},
                    {"pads_hidden_m", chosen.pads_hidden},
-                   {"patch_area_m2", chosen.patch_area}};
+                   {"patch_area_m2", chosen.patch_area},
+                   {"well_placed", wellPlaced(chosen, cfg.selection)}};
   }
   r.status = ResultStatus::Ok;
 }

@@ -123,6 +123,20 @@ std::vector<std::size_t> selectionOrder(const std::vector<Candidate>& candidates
   return order;
 }
 
+namespace {
+
+/// The funnel's counts of `sel` from its fates (stages in Fate's order).
+void countFunnel(SingleArmSelection& sel) {
+  const auto past = [&](Fate stage) {
+    return static_cast<long>(std::count_if(sel.fates.begin(), sel.fates.end(),
+                                           [&](const CandidateFate& f) { return f.fate >= stage; }));
+  };
+  sel.collision_free = past(Fate::NotTried);
+  sel.ik_tried = past(Fate::Unreachable);
+}
+
+}  // namespace
+
 SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, const CloudCollider& scene,
                                    const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg,
                                    const ArmCollider* arm_links) {
@@ -136,11 +150,10 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
       clear.push_back(i);
     }
   }
-  out.collision_free = static_cast<long>(clear.size());
   KinematicsWorkspace ws(robot);
+  int tried = 0;
   for (std::size_t i : clear) {
-    if (out.ik_tried >= cfg.max_ik_candidates) break;
-    ++out.ik_tried;
+    if (tried++ >= cfg.max_ik_candidates) break;
     CandidateFate& f = out.fates[i];
     if (auto sol = reachGrasp(robot, ws, candidates[i].T_base_grasp, pregrasp_distance, cfg, arm_links, &f.why)) {
       f = {Fate::Chosen, {}};
@@ -150,7 +163,16 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
     }
     f.fate = Fate::Unreachable;
   }
+  countFunnel(out);
   return out;
+}
+
+void standFirstChoice(SingleArmSelection& pool, const SingleArmSelection& first) {
+  if (pool.chosen) pool.fates[*pool.chosen].fate = Fate::Reachable;
+  pool.fates[*first.chosen] = first.fates[*first.chosen];
+  pool.chosen = first.chosen;
+  pool.solution = first.solution;
+  countFunnel(pool);
 }
 
 std::optional<std::pair<double, double>> closingSpan(const GripperModel& gripper,

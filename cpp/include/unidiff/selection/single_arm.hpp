@@ -237,6 +237,13 @@ SingleArmSelection selectSingleArm(const std::vector<Candidate>& candidates, con
                                    const RobotModel& robot, double pregrasp_distance, const SelectionConfig& cfg,
                                    const ArmCollider* arm_links = nullptr);
 
+/// Makes `first`'s choice (a selection over the first batch of candidates
+/// alone, which lead `pool`'s candidates) the choice of `pool` (over every
+/// batch, SelectionConfig::extra_rounds): the pool's own choice becomes
+/// Reachable, passed over, and the funnel's counts follow the fates, whatever
+/// rank the first batch's grasp had in the pool's order. `first` must have a choice.
+void standFirstChoice(SingleArmSelection& pool, const SingleArmSelection& first);
+
 /// The least and greatest y (grasp frame, m) of the `points` (base frame) in
 /// the closing region of the open gripper (between the pads, within their
 /// length and depth); nullopt when no point lies there.
